@@ -1,0 +1,3 @@
+from medialedit.cli import main
+
+raise SystemExit(main())
