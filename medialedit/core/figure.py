@@ -1,0 +1,138 @@
+"""Figures: polygonal regions as shapely 2 geometry, and how hand-drawn or computed polygons become one.
+
+A *figure* is a valid ``Polygon`` or ``MultiPolygon`` in image coordinates (x = column, y = row), oriented by
+``shapely.orient_polygons`` (exterior rings counter-clockwise in (x, y) numbers, holes clockwise), with no
+repeated vertices, no collinear vertices and no slivers (parts or holes under :data:`SLIVER_AREA` px^2).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry.base import BaseGeometry
+
+from medialedit.core.errors import FigureError
+
+#: Largest absolute coordinate a figure may have, in pixels (the exact Voronoi stage works in 32-bit integers).
+MAX_COORDINATE = 1_000_000.0
+#: Parts and holes smaller than this many square pixels are dropped as numerical slivers.
+SLIVER_AREA = 1e-3
+
+Figure = Polygon | MultiPolygon
+
+
+def figure_from_points(points: np.ndarray | list) -> Figure:
+    """The figure bounded by a hand-drawn closed polyline of points (N, 2), x = column, y = row.
+
+    Repeated points are dropped, a self-intersecting outline is repaired (a bow-tie becomes two triangles),
+    collinear runs are merged. Raises :class:`FigureError` for fewer than three distinct points, NaN or
+    infinite coordinates, coordinates beyond :data:`MAX_COORDINATE`, or zero area.
+    """
+    try:
+        pts = np.asarray(points, dtype=float)
+    except (TypeError, ValueError):
+        raise FigureError("a polygon needs numeric (x, y) points") from None
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise FigureError("a polygon needs a list of (x, y) points")
+    if not np.all(np.isfinite(pts)):
+        raise FigureError("the polygon has a NaN or infinite coordinate")
+    if pts.size and np.abs(pts).max() > MAX_COORDINATE:
+        raise FigureError(f"the polygon has a coordinate beyond {MAX_COORDINATE:.0f} px")
+    if len(np.unique(pts, axis=0)) < 3:
+        raise FigureError("a polygon needs at least three distinct points")
+    geom = Polygon(pts)
+    return normalize_figure(geom)
+
+
+def normalize_figure(geom: BaseGeometry) -> Figure:
+    """``geom`` as a figure: valid, polygonal parts only, slivers dropped, collinear vertices removed, oriented.
+
+    Raises :class:`FigureError` when no area is left.
+    """
+    if geom is None or geom.is_empty:
+        raise FigureError("the figure is empty")
+    if not geom.is_valid:
+        geom = shapely.make_valid(geom)
+    polygons = []
+    for part in shapely.get_parts(_polygonal(geom)):
+        cleaned = _clean_polygon(part)
+        if cleaned is not None:
+            polygons.append(cleaned)
+    if not polygons:
+        raise FigureError("the figure has zero area")
+    result = polygons[0] if len(polygons) == 1 else MultiPolygon(polygons)
+    if not result.is_valid:
+        # Cleaning can make touching parts overlap by a hair; one more repair settles it.
+        result = _polygonal(shapely.make_valid(result))
+        parts = [p for p in shapely.get_parts(result) if p.area >= SLIVER_AREA]
+        if not parts:
+            raise FigureError("the figure has zero area")
+        result = parts[0] if len(parts) == 1 else MultiPolygon(parts)
+    return shapely.orient_polygons(result)
+
+
+def figure_rings(figure: Figure) -> list[np.ndarray]:
+    """The rings of a figure as (n, 2) arrays without the repeated closing point, each outer ring
+    followed by its holes."""
+    rings = []
+    for part in shapely.get_parts(figure):
+        rings.append(np.asarray(part.exterior.coords)[:-1])
+        rings.extend(np.asarray(h.coords)[:-1] for h in part.interiors)
+    return rings
+
+
+def _polygonal(geom: BaseGeometry) -> BaseGeometry:
+    """Only the polygons of a geometry (make_valid may return lines and points beside them)."""
+    parts = [p for p in shapely.get_parts(geom) if isinstance(p, Polygon | MultiPolygon)]
+    polys = [q for p in parts for q in shapely.get_parts(p)]
+    return MultiPolygon(polys) if polys else Polygon()
+
+
+def _clean_polygon(poly: Polygon) -> Polygon | None:
+    if poly.area < SLIVER_AREA:
+        return None
+    shell = _clean_ring(np.asarray(poly.exterior.coords)[:-1])
+    if shell is None:
+        return None
+    holes = []
+    for interior in poly.interiors:
+        ring = _clean_ring(np.asarray(interior.coords)[:-1])
+        if ring is not None and Polygon(ring).area >= SLIVER_AREA:
+            holes.append(ring)
+    cleaned = Polygon(shell, holes)
+    if cleaned.area < SLIVER_AREA:
+        return None
+    if not cleaned.is_valid:
+        return None if cleaned.buffer(0).area < SLIVER_AREA else _largest(cleaned.buffer(0))
+    return cleaned
+
+
+def _largest(geom: BaseGeometry) -> Polygon:
+    return max(shapely.get_parts(geom), key=lambda p: p.area)
+
+
+def _clean_ring(ring: np.ndarray) -> np.ndarray | None:
+    """Drop repeated vertices and vertices where the ring goes straight on or doubles back (zero-width
+    spikes); None when fewer than three vertices remain."""
+    pts = ring
+    while True:
+        if len(pts) < 3:
+            return None
+        keep = np.any(pts != np.roll(pts, -1, axis=0), axis=1)
+        pts = pts[keep]
+        if len(pts) < 3:
+            return None
+        prev = np.roll(pts, 1, axis=0)
+        nxt = np.roll(pts, -1, axis=0)
+        a = pts - prev
+        b = nxt - pts
+        cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+        scale = np.hypot(a[:, 0], a[:, 1]) * np.hypot(b[:, 0], b[:, 1])
+        straight = np.abs(cross) <= 1e-12 * scale
+        if not straight.any():
+            return pts
+        # Remove at most every other flagged vertex per pass so that runs shrink safely.
+        idx = np.flatnonzero(straight)
+        drop = idx[np.concatenate([[True], np.diff(idx) > 1])]
+        pts = np.delete(pts, drop, axis=0)
