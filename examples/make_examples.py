@@ -150,7 +150,7 @@ def make_hand() -> Image.Image:
     knuckles = [(160, 262), (206, 246), (252, 250), (292, 270)]
     palm = unary_union([disk(x, y + 6, 26) for x, y in knuckles]
                        + [disk(190, 392, 42), disk(262, 396, 40), disk(300, 330, 24)]).convex_hull
-    wrist = unary_union([disk(204, 414, 38), disk(256, 416, 36), disk(208, 486, 32), disk(252, 488, 32)])
+    wrist = unary_union([disk(204, 414, 38), disk(256, 416, 36), disk(210, 476, 30), disk(250, 478, 30)])
     parts = [palm, wrist.convex_hull]
     # (knuckle, direction clockwise from up, phalanx lengths, radii from knuckle to tip)
     fingers = [
@@ -304,7 +304,7 @@ def make_lizard() -> Image.Image:
     shade = 0.25 + 0.75 * depth + 0.18 * mottle
     rgb = dark + (light - dark) * np.clip(shade, 0, 1)[..., None]
     rgb = rgb * (1 - 0.55 * spots[..., None] * (depth[..., None] > 0.2))
-    rgb = rgb + (np.array([190.0, 190.0, 110.0]) - rgb) * (0.7 * spine_line)[..., None]
+    rgb = rgb + (np.array([150.0, 176.0, 62.0]) - rgb) * (0.8 * spine_line)[..., None]
     eye = np.clip(1.0 - np.hypot(xx - 498, yy - 200) / 4.0, 0, 1) + np.clip(1.0 - np.hypot(xx - 498, yy - 226) / 4.0,
                                                                                0, 1)
     rgb = rgb * (1 - 0.85 * np.clip(eye, 0, 1)[..., None])
