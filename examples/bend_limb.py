@@ -14,8 +14,6 @@ import sys
 from pathlib import Path
 
 from medialedit.core.document import EditDocument, Rotation
-from suggestions import read_suggestions
-
 from medialedit.core.errors import MedialEditError
 
 try:  # the contract (docs/architecture.md) puts export_png in core.render
@@ -24,6 +22,9 @@ except ImportError:  # pragma: no cover - an older layout
     from medialedit.core.export import export_png
 
 HERE = Path(__file__).resolve().parent
+
+# sibling modules in examples/ (the script's folder is on sys.path when run as a script)
+from suggestions import read_suggestions  # noqa: E402
 
 
 def parse_rotation(text: str) -> Rotation:

@@ -262,6 +262,18 @@ def make_scissors() -> Image.Image:
     return binary_image(scissors, 540, 320)
 
 
+def make_key() -> Image.Image:
+    """An old-style key: a round bow with a hole, a collar, a long shaft and a toothed bit (520 x 300)."""
+    bow = ellipse(118, 150, 82, 74).difference(ellipse(110, 150, 40, 34))
+    collar = limb([(200, 150), (222, 150)], [24, 20])
+    shaft = limb([(200, 150), (468, 150)], [14, 12])
+    # the bit hangs under the shaft near the tip: three teeth of different depths
+    bit = Polygon([(366, 150), (366, 214), (384, 214), (384, 196), (402, 196), (402, 222), (420, 222),
+                   (420, 188), (438, 188), (438, 208), (456, 208), (456, 150)]).buffer(1.5, quad_segs=8)
+    key = soften(unary_union([bow, collar, shaft, bit]), fillet=3.0, round_off=1.0)
+    return binary_image(key, 520, 300)
+
+
 def make_lizard() -> Image.Image:
     """A green spotted lizard seen from above, on a plain sand-coloured background, RGB (580 x 440)."""
     w, h = 580, 440
@@ -320,6 +332,7 @@ EXAMPLES: dict[str, Callable[[], Image.Image]] = {
     "person.png": make_person,
     "dog.png": make_dog,
     "scissors.png": make_scissors,
+    "key.png": make_key,
     "lizard.png": make_lizard,
 }
 

@@ -22,9 +22,9 @@ from skimage.morphology import medial_axis
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
-BINARY = ["horse.png", "hand.png", "person.png", "dog.png", "scissors.png"]
+BINARY = ["horse.png", "hand.png", "person.png", "dog.png", "scissors.png", "key.png"]
 COLOUR = ["lizard.png"]
-WITH_HOLES = ["scissors.png"]
+HOLES = {"scissors.png": 2, "key.png": 1}  # the objects with holes; every other figure has none
 ALL = BINARY + COLOUR
 EIGHT = np.ones((3, 3), bool)
 
@@ -107,11 +107,7 @@ def test_figure_is_one_component_of_sensible_size_away_from_the_border(name):
 
 @pytest.mark.parametrize("name", ALL)
 def test_holes_only_where_meant(name):
-    holes = holes_of(oracle_mask(name))
-    if name in WITH_HOLES:
-        assert holes >= 2
-    else:
-        assert holes == 0
+    assert holes_of(oracle_mask(name)) == HOLES.get(name, 0)
 
 
 def test_colour_example_is_textured_colour_on_a_uniform_border():
