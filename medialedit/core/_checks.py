@@ -1,0 +1,84 @@
+"""The invariants of a :class:`~medialedit.core.skeleton.Skeleton`, checked on demand (tests, soak runs)."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from medialedit.core.errors import SkeletonError
+from medialedit.core.voronoi import _point_segment_distance
+
+#: Relative tolerance of radii against the distances to their sites (and of equidistance).
+RADIUS_RTOL = 1e-6
+
+
+def _fail(message: str) -> None:
+    raise SkeletonError(f"skeleton check failed: {message}")
+
+
+def check_skeleton(sk) -> None:
+    """Raise SkeletonError unless the skeleton's arrays are consistent and its geometry is right.
+
+    Checks: array shapes and offsets; each edge runs from its node u to its node v; degrees; every sample's
+    radius equals its distance to both sites of its piece (relative ``RADIUS_RTOL``, absolute 1e-6 px);
+    every sample lies in the figure; nodes of degree >= 3 touch >= 3 sites; independent cycles = holes in
+    each component.
+    """
+    N, E, P = len(sk.nodes), len(sk.edge_nodes), len(sk.points)
+    Q = len(sk.piece_edge)
+    if sk.edge_offsets.shape != (E + 1,) or sk.piece_offsets.shape != (Q + 1,):
+        _fail("offset arrays have wrong lengths")
+    if sk.edge_offsets[0] != 0 or sk.edge_offsets[-1] != P or np.any(np.diff(sk.edge_offsets) < 2):
+        _fail("edge offsets are not increasing by at least two samples")
+    if np.any(np.diff(sk.piece_offsets) < 1) or np.any(np.diff(sk.piece_edge) < 0):
+        _fail("pieces are not in edge order")
+    if not np.all(np.isfinite(sk.points)) or np.any(sk.points[:, 2] < 0):
+        _fail("a sample is not finite or has a negative radius")
+    u, v = sk.edge_nodes[:, 0], sk.edge_nodes[:, 1]
+    if np.any(sk.points[sk.edge_offsets[:-1], :2] != sk.nodes[u]) or np.any(
+        sk.points[sk.edge_offsets[1:] - 1, :2] != sk.nodes[v]
+    ):
+        _fail("an edge does not run from its node u to its node v")
+    if np.any(np.bincount(sk.edge_nodes.ravel(), minlength=N) != sk.node_degree):
+        _fail("node degrees do not match the edges")
+    # radii against both sites of each sample's piece (a joint between pieces is checked with both)
+    sample_piece = np.repeat(np.arange(Q), np.diff(sk.piece_offsets))
+    xy = sk.points[:, :2]
+    r = sk.points[:, 2]
+    tol = RADIUS_RTOL * np.maximum(r, 1.0)
+    for k in (0, 1):
+        d = _point_segment_distance(xy, sk.sites[sk.piece_sites[sample_piece, k]])
+        bad = np.abs(d - r) > tol
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            _fail(f"radius {r[i]:.9g} at ({xy[i, 0]:.3f}, {xy[i, 1]:.3f}) but distance to a site {d[i]:.9g}")
+    fig = sk.figure
+    inside = shapely.intersects_xy(fig, xy[:, 0], xy[:, 1])
+    if not inside.all():
+        d = shapely.distance(fig, shapely.points(xy[~inside]))
+        if np.any(d > 1e-6):
+            _fail("a skeleton point lies outside the figure")
+    for node in np.flatnonzero(sk.node_degree >= 3).tolist():
+        sites = sk.node_sites(node)
+        if len(sites) < 3:
+            _fail(f"node {node} of degree {sk.node_degree[node]} touches only {len(sites)} sites")
+        d = _point_segment_distance(np.repeat(sk.nodes[node][None], len(sites), 0), sk.sites[list(sites)])
+        if np.ptp(d) > RADIUS_RTOL * max(1.0, d.max()):
+            _fail(f"node {node} is not equidistant from its sites")
+    comps = sk.components()
+    parts = list(shapely.get_parts(fig))
+    edges_per = np.bincount(comps[u], minlength=comps.max() + 1)
+    nodes_per = np.bincount(comps, minlength=comps.max() + 1)
+    # the component's widest circle centre picks its polygon
+    for c in range(comps.max() + 1):
+        members = np.flatnonzero(comps == c)
+        best = members[np.argmax(sk.node_radius[members])]
+        x, y = sk.nodes[best]
+        holes = [len(p.interiors) for p in parts if p.intersects(shapely.Point(x, y))]
+        if not holes:
+            _fail(f"component {c} lies in no part of the figure")
+        cycles = edges_per[c] - nodes_per[c] + 1
+        if cycles != holes[0]:
+            _fail(f"component {c} has {cycles} independent cycles but its part has {holes[0]} holes")
+    if comps.max() + 1 != len(parts):
+        _fail(f"{comps.max() + 1} skeleton components for {len(parts)} parts of the figure")

@@ -1,0 +1,151 @@
+"""The exact skeleton: radii against shapely distances, textbook shapes, graph queries, walks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+
+from medialedit.core.errors import SkeletonError
+from medialedit.core.skeleton import CHORD_TOLERANCE, build_skeleton
+
+
+def _radius_ok(sk, figure) -> None:
+    xy = sk.points[:, :2]
+    assert shapely.intersects_xy(figure, xy[:, 0], xy[:, 1]).all() or np.all(
+        shapely.distance(figure, shapely.points(xy)) < 1e-9
+    )
+    d = shapely.distance(figure.boundary, shapely.points(xy))
+    np.testing.assert_allclose(sk.points[:, 2], d, rtol=1e-6, atol=1e-9)
+
+
+def test_rectangle_textbook_skeleton():
+    fig = shapely.box(0, 0, 10, 4)
+    sk = build_skeleton(fig)
+    sk.check()
+    # one middle segment from (2, 2) to (8, 2) and four corner branches
+    deg = sk.node_degree
+    assert sorted(deg.tolist()) == [1, 1, 1, 1, 3, 3]
+    inner = sk.nodes[deg == 3]
+    np.testing.assert_allclose(sorted(inner[:, 0]), [2, 8])
+    np.testing.assert_allclose(inner[:, 1], [2, 2])
+    np.testing.assert_allclose(sk.node_radius[deg == 3], [2, 2])
+    ends = sk.nodes[deg == 1]
+    assert {tuple(p) for p in ends.tolist()} == {(0, 0), (10, 0), (10, 4), (0, 4)}
+    np.testing.assert_array_equal(sk.node_radius[deg == 1], 0)
+    assert sk.n_edges == 5 and sk.cycle_count() == 0
+    _radius_ok(sk, fig)
+
+
+def test_l_shape_has_parabola_and_correct_radii():
+    fig = shapely.Polygon([(0, 0), (10, 0), (10, 3), (3, 3), (3, 10), (0, 10)])
+    sk = build_skeleton(fig)
+    sk.check()
+    assert sk.piece_curved.any()
+    _radius_ok(sk, fig)
+    # parabola samples: chords stay within the tolerance of the true arc (midpoints have the right radius)
+    for q in np.flatnonzero(sk.piece_curved):
+        pts = sk.piece_points(q)
+        mid = 0.5 * (pts[1:, :2] + pts[:-1, :2])
+        d = shapely.distance(fig.boundary, shapely.points(mid))
+        focus = sk.sites[[s for s in sk.piece_sites[q] if sk.site_is_point[s]][0], :2]
+        df = np.hypot(*(mid - focus).T)
+        # on the arc, distance to boundary == distance to focus; a chord point strays by at most the tolerance
+        assert np.all(np.abs(df - d) <= 2 * CHORD_TOLERANCE)
+
+
+def test_ring_cycles_equal_holes():
+    outer = shapely.Point(0, 0).buffer(20, quad_segs=8)
+    holes = shapely.Point(-8, 0).buffer(4, quad_segs=4).union(shapely.box(5, -3, 12, 3))
+    fig = shapely.set_precision(outer.difference(holes), 1.0)
+    sk = build_skeleton(fig)
+    sk.check()
+    assert sk.cycle_count() == 2
+    _radius_ok(sk, fig)
+
+
+def test_two_components():
+    fig = shapely.MultiPolygon([shapely.box(0, 0, 10, 4), shapely.box(20, 0, 26, 30)])
+    sk = build_skeleton(fig)
+    sk.check()
+    assert len(np.unique(sk.components())) == 2
+
+
+def test_non_integer_figure_is_scaled():
+    fig = shapely.Polygon([(0.3, 0.1), (10.7, 0.2), (10.1, 5.55), (0.2, 4.9)])
+    sk = build_skeleton(fig)
+    assert sk.scale == 1024
+    sk.check()
+    assert shapely.hausdorff_distance(sk.figure, fig) < 1e-3
+    _radius_ok(sk, sk.figure)
+
+
+def _cross() -> shapely.Polygon:
+    return shapely.box(-30, -5, 30, 5).union(shapely.box(-5, -30, 5, 30))
+
+
+def test_nearest_point_inside_edge_and_snap():
+    sk = build_skeleton(_cross())
+    p = sk.nearest_point(15.0, 1.0)
+    assert p.node is None and p.edge is not None
+    assert p.x == pytest.approx(15.0) and p.y == pytest.approx(0.0) and p.r == pytest.approx(5.0)
+    assert p.distance == pytest.approx(1.0)
+    assert sorted(p.tangents[:, 1].tolist()) == pytest.approx([-5.0, 5.0])
+    # the centre of the cross is not a Voronoi vertex of degree 4 with a radius of 5... find nodes near it
+    centre = sk.nearest_point(0.0, 0.0, snap=20.0)
+    assert centre.node is not None
+    assert np.hypot(centre.x, centre.y) <= np.hypot(*(sk.nodes - 0).T).min() + 1e-12
+
+
+def test_sides_and_walk_on_cross():
+    sk = build_skeleton(_cross())
+    p = sk.nearest_point(15.0, 0.5)
+    sides = sk.sides(p)
+    assert len(sides) == 2
+    towards_tip = max(sides, key=lambda s: sk.nodes[s.towards][0])
+    w = sk.walk(p, towards_tip)
+    assert not w.returned and w.partial_edge == p.edge
+    # the fragment is the arm's end: all its nodes lie beyond x = 15
+    assert np.all(sk.nodes[w.nodes][:, 0] > 15.0)
+    other = next(s for s in sides if s is not towards_tip)
+    w2 = sk.walk(p, other)
+    assert not w2.returned
+    assert set(w.edges.tolist()).isdisjoint(w2.edges.tolist())
+    assert len(w.edges) + len(w2.edges) + 1 == sk.n_edges
+    # tangents on a side: left then right of the travel direction
+    for s in sides:
+        direction = sk.nodes[s.towards] - p.xy
+        rel = s.tangents - p.xy
+        cross = direction[0] * rel[:, 1] - direction[1] * rel[:, 0]
+        assert cross[0] > 0 > cross[1]
+
+
+def test_walk_on_loop_returns():
+    fig = shapely.box(0, 0, 40, 40).difference(shapely.box(10, 10, 30, 30))
+    sk = build_skeleton(fig)
+    p = sk.nearest_point(20.0, 5.0)
+    for s in sk.sides(p):
+        assert sk.walk(p, s).returned
+    # a corner branch does not return
+    tip = sk.nearest_point(1.0, 1.0, snap=2.0)
+    assert tip.node is not None and sk.node_radius[tip.node] == 0
+    (side,) = sk.sides(tip)
+    assert not sk.walk(tip, side).returned
+
+
+def test_sites_of_edges():
+    fig = shapely.box(0, 0, 10, 4)
+    sk = build_skeleton(fig)
+    everything = sk.sites_of(np.arange(sk.n_edges))
+    # all four sides are used; point sites of convex corners are not
+    assert set(np.flatnonzero(~sk.site_is_point).tolist()) <= set(everything.tolist())
+
+
+def test_refuses_garbage():
+    from medialedit.core.errors import FigureError
+
+    with pytest.raises(FigureError):
+        build_skeleton(shapely.Polygon())
+    with pytest.raises(FigureError):
+        build_skeleton(shapely.box(0, 0, 3e9, 1))
+    assert issubclass(SkeletonError, Exception)
