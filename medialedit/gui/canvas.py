@@ -1,0 +1,281 @@
+"""The canvas: a QGraphicsView of the model in image coordinates, with zoom, pan and the mouse interaction.
+
+Wheel: zoom around the cursor. Middle button, or space + left button: pan. Rotate mode: hover shows the joint a
+click would pick and the fragment a drag would turn; click selects; press on the figure and drag turns the
+fragment (Shift snaps to 15 degrees, Escape cancels); release asks the window to apply the rotation. Draw mode:
+click adds a vertex, Backspace removes the last, Enter or a double click closes, Escape discards.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QBrush, QColor, QKeyEvent, QMouseEvent, QPainter, QWheelEvent
+from PySide6.QtWidgets import QGraphicsPathItem, QGraphicsPixmapItem, QGraphicsScene, QGraphicsView
+
+from medialedit.core.errors import MedialEditError
+from medialedit.gui import drawing
+from medialedit.gui.layers import OUTLINE, CirclesLayer, OverlayLayer, SkeletonLayer, cosmetic
+from medialedit.gui.model import Mode, ViewerModel
+
+PICK_PIXELS = 10.0  # how near (screen pixels) the skeleton a click picks a joint
+DRAG_PIXELS = 4.0  # how far (screen pixels) the mouse must move with the button down to start a drag
+ZOOM_STEP = 1.25
+MIN_SCALE, MAX_SCALE = 0.02, 200.0
+
+
+class Canvas(QGraphicsView):
+    """The view of a :class:`ViewerModel`; scene coordinates are image coordinates."""
+
+    cursor_moved = Signal(float, float)  # image coordinates under the cursor
+    rotation_requested = Signal(object)  # a core Rotation, at the end of a drag
+    polygon_closed = Signal(object)  # (N, 2) vertices of a drawn polygon
+    failed = Signal(str)  # a one-line message for the user
+
+    def __init__(self, model: ViewerModel, parent=None) -> None:
+        super().__init__(parent)
+        self.model = model
+        self.setScene(QGraphicsScene(self))
+        self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.AnchorUnderMouse)
+        self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
+        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
+        self.setBackgroundBrush(QBrush(QColor(96, 96, 100)))
+        self.setMouseTracking(True)
+        self.viewport().setMouseTracking(True)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setAcceptDrops(False)
+        self.viewport().setAcceptDrops(False)
+
+        self.image_item = QGraphicsPixmapItem()
+        self.image_item.setOffset(-0.5, -0.5)  # pixel centres at integers
+        self.image_item.setTransformationMode(Qt.TransformationMode.FastTransformation)
+        self.outline_item = QGraphicsPathItem()
+        self.outline_item.setPen(cosmetic(OUTLINE, 1.5))
+        self.circles_item = CirclesLayer(model)
+        self.full_item = SkeletonLayer(model, full=True)
+        self.pruned_item = SkeletonLayer(model, full=False)
+        self.overlay = OverlayLayer(model)
+        for z, item in enumerate(
+            [self.image_item, self.outline_item, self.circles_item, self.full_item, self.pruned_item, self.overlay]
+        ):
+            item.setZValue(z)
+            self.scene().addItem(item)
+
+        self._pressed: tuple[QPointF, QPointF] | None = None  # (scene, viewport) of a left press
+        self._dragging = False
+        self._panning: QPointF | None = None
+        self._space = False
+
+        model.document_changed.connect(self._on_document)
+        model.image_changed.connect(self._on_image)
+        model.prune_changed.connect(self._on_prune)
+        model.layers_changed.connect(self._on_layers)
+        model.selection_changed.connect(self.overlay.rebuild_selection)
+        for signal in (model.hover_changed, model.preview_changed, model.draw_changed, model.mode_changed):
+            signal.connect(self.overlay.update)
+        self._on_layers()
+
+    # ------------------------------------------------------------- model to view
+    def _on_document(self) -> None:
+        doc = self.model.document
+        if doc is None:
+            self.outline_item.setPath(drawing.geometry_path(None))
+            return
+        w, h = (int(v) for v in doc.size)
+        rect = QRectF(-0.5, -0.5, w, h)
+        for item in (self.circles_item, self.full_item, self.pruned_item, self.overlay):
+            item.set_rect(rect.adjusted(-2 * w, -2 * h, 2 * w, 2 * h))
+        self.scene().setSceneRect(rect.adjusted(-w, -h, w, h))
+        self.outline_item.setPath(drawing.geometry_path(doc.figure))
+        self.overlay.rebuild_selection()
+        self.viewport().update()
+
+    def _on_image(self) -> None:
+        rgba = self.model.image_rgba
+        if rgba is None:
+            self.image_item.setPixmap(drawing.QPixmap())
+            self.overlay.set_image(None, QColor(255, 255, 255))
+        else:
+            pixmap = drawing.rgba_pixmap(rgba)
+            self.image_item.setPixmap(pixmap)
+            self.overlay.set_image(pixmap, drawing.background_colour(rgba))
+        self.viewport().update()
+
+    def _on_prune(self) -> None:
+        self.pruned_item.rebuild()
+        self.full_item.rebuild()
+        self.circles_item.rebuild()
+
+    def _on_layers(self) -> None:
+        layers = self.model.layers
+        self.image_item.setVisible(layers["image"])
+        self.overlay.show_image = layers["image"]
+        self.outline_item.setVisible(layers["outline"])
+        self.pruned_item.setVisible(layers["pruned"])
+        self.full_item.setVisible(layers["full"])
+        self.circles_item.setVisible(layers["circles"])
+
+    # -------------------------------------------------------------- zoom and pan
+    def scale_factor(self) -> float:
+        """Screen pixels per image pixel."""
+        return float(self.transform().m11())
+
+    def zoom(self, factor: float) -> None:
+        """Zoom by ``factor`` around the cursor (within limits)."""
+        s = self.scale_factor()
+        factor = min(max(factor, MIN_SCALE / s), MAX_SCALE / s)
+        self.scale(factor, factor)
+
+    def fit(self) -> None:
+        """Fit the image (or the figure) to the window."""
+        doc = self.model.document
+        if doc is None:
+            return
+        w, h = (int(v) for v in doc.size)
+        self.fitInView(QRectF(-0.5, -0.5, w, h).adjusted(-4, -4, 4, 4), Qt.AspectRatioMode.KeepAspectRatio)
+
+    def wheelEvent(self, event: QWheelEvent) -> None:
+        steps = event.angleDelta().y() / 120.0
+        if steps:
+            self.zoom(ZOOM_STEP**steps)
+        event.accept()
+
+    def _pan_by(self, delta: QPointF) -> None:
+        h, v = self.horizontalScrollBar(), self.verticalScrollBar()
+        h.setValue(h.value() - int(round(delta.x())))
+        v.setValue(v.value() - int(round(delta.y())))
+
+    # -------------------------------------------------------------------- mouse
+    def tolerance(self) -> float:
+        """The picking distance in image pixels."""
+        return PICK_PIXELS / max(self.scale_factor(), 1e-9)
+
+    def _scene_xy(self, event: QMouseEvent) -> tuple[QPointF, float, float]:
+        pos = event.position()
+        sp = self.mapToScene(pos.toPoint())
+        return pos, sp.x(), sp.y()
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:
+        pos, x, y = self._scene_xy(event)
+        button = event.button()
+        if button == Qt.MouseButton.MiddleButton or (button == Qt.MouseButton.LeftButton and self._space):
+            self._panning = pos
+            self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
+            event.accept()
+            return
+        if button != Qt.MouseButton.LeftButton or self.model.busy:
+            event.accept()
+            return
+        self.setFocus()
+        if self.model.mode is Mode.DRAW:
+            self.model.draw_add(x, y)
+        else:
+            self._pressed = (QPointF(x, y), QPointF(pos))
+            self._dragging = False
+        event.accept()
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        pos, x, y = self._scene_xy(event)
+        self.cursor_moved.emit(x, y)
+        if self._panning is not None:
+            self._pan_by(pos - self._panning)
+            self._panning = pos
+            return
+        m = self.model
+        if m.mode is Mode.DRAW:
+            m.draw_move(x, y)
+            return
+        if self._pressed is not None and not self._dragging:
+            d = pos - self._pressed[1]
+            if np.hypot(d.x(), d.y()) >= DRAG_PIXELS and m.selection is not None:
+                start = self._pressed[0]
+                try:
+                    m.begin_drag(start.x(), start.y())
+                except MedialEditError as err:
+                    self._pressed = None
+                    self.failed.emit(str(err))
+                    return
+                self._dragging = True
+        if self._dragging:
+            snap = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+            m.drag_to(x, y, snap=snap)
+        elif self._pressed is None:
+            try:
+                m.hover_at(x, y, self.tolerance())
+            except MedialEditError:
+                m.clear_hover()
+
+    def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        pos, x, y = self._scene_xy(event)
+        if self._panning is not None and event.button() in (Qt.MouseButton.MiddleButton, Qt.MouseButton.LeftButton):
+            self._panning = None
+            self.viewport().unsetCursor()
+            return
+        if event.button() != Qt.MouseButton.LeftButton or self._pressed is None:
+            return
+        pressed, self._pressed = self._pressed, None
+        if self._dragging:
+            self._dragging = False
+            snap = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+            self.model.drag_to(x, y, snap=snap)
+            rotation = self.model.finish_drag()
+            if rotation is not None:
+                self.rotation_requested.emit(rotation)
+            return
+        try:
+            self.model.click_at(pressed[0].x(), pressed[0].y(), self.tolerance())
+        except MedialEditError as err:
+            self.failed.emit(str(err))
+
+    def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:
+        if self.model.mode is Mode.DRAW and event.button() == Qt.MouseButton.LeftButton:
+            self.close_polygon()
+            event.accept()
+            return
+        super().mouseDoubleClickEvent(event)
+
+    def leaveEvent(self, event) -> None:
+        self.model.clear_hover()
+        super().leaveEvent(event)
+
+    # ---------------------------------------------------------------------- keys
+    def keyPressEvent(self, event: QKeyEvent) -> None:
+        key = event.key()
+        m = self.model
+        if key == Qt.Key.Key_Space and not event.isAutoRepeat():
+            self._space = True
+            self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
+        elif key == Qt.Key.Key_Escape:
+            if self._dragging or m.preview is not None:
+                self._dragging = False
+                self._pressed = None
+                m.cancel_drag()
+            elif m.mode is Mode.DRAW:
+                m.draw_discard()
+            else:
+                m.clear_selection()
+        elif m.mode is Mode.DRAW and key == Qt.Key.Key_Backspace:
+            m.draw_pop()
+        elif m.mode is Mode.DRAW and key in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
+            self.close_polygon()
+        else:
+            super().keyPressEvent(event)
+            return
+        event.accept()
+
+    def keyReleaseEvent(self, event: QKeyEvent) -> None:
+        if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
+            self._space = False
+            self._panning = None
+            self.viewport().unsetCursor()
+            event.accept()
+            return
+        super().keyReleaseEvent(event)
+
+    def close_polygon(self) -> None:
+        """Close the polygon being drawn and hand it to the window (at least three vertices)."""
+        if len(self.model.draw_points) < 3:
+            self.failed.emit("a polygon needs at least three vertices: click to add more, Escape discards")
+            return
+        self.polygon_closed.emit(self.model.draw_take())

@@ -1,0 +1,310 @@
+"""The canvas layers: graphics items that draw the model's image, figure, skeletons and circles, and the overlay
+of what the user is doing (hover, selection, drag preview, polygon being drawn).
+
+Every pen is cosmetic (its width is in screen pixels), so lines stay crisp and thin at any zoom; handles are
+sized in screen pixels too. Scene coordinates are image coordinates (pixel centres at integers).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
+from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPixmap, QTransform
+from PySide6.QtWidgets import QGraphicsItem
+
+from medialedit.gui import drawing
+from medialedit.gui.model import Mode, ViewerModel
+
+SIDE_COLOURS = [
+    QColor(230, 60, 60),
+    QColor(40, 140, 230),
+    QColor(40, 170, 80),
+    QColor(220, 140, 20),
+    QColor(160, 70, 200),
+    QColor(0, 170, 170),
+]
+PRUNED_AWAY = QColor(235, 90, 40)
+FULL_KEPT = QColor(120, 150, 200)
+OUTLINE = QColor(200, 30, 30)
+HOVER = QColor(255, 170, 0)
+
+
+def cosmetic(colour: QColor, width: float = 1.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> QPen:
+    pen = QPen(colour, width, style)
+    pen.setCosmetic(True)
+    pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+    pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
+    return pen
+
+
+def screen_scale(painter: QPainter) -> float:
+    """Screen pixels per image pixel of the painter's current transform."""
+    t = painter.worldTransform()
+    return max(1e-9, float(np.hypot(t.m11(), t.m12())))
+
+
+def draw_handles(painter: QPainter, points: np.ndarray, size_px: float, pen: QPen, brush: QBrush) -> None:
+    """Squares of ``size_px`` screen pixels centred on ``points`` (N, 2)."""
+    if len(points) == 0:
+        return
+    h = 0.5 * size_px / screen_scale(painter)
+    painter.setPen(pen)
+    painter.setBrush(brush)
+    painter.drawRects([QRectF(x - h, y - h, 2 * h, 2 * h) for x, y in np.asarray(points).tolist()])
+
+
+class _Layer(QGraphicsItem):
+    """An item as large as the document, painted by :meth:`draw`."""
+
+    def __init__(self, model: ViewerModel) -> None:
+        super().__init__()
+        self.model = model
+        self._rect = QRectF()
+
+    def set_rect(self, rect: QRectF) -> None:
+        self.prepareGeometryChange()
+        self._rect = QRectF(rect)
+
+    def boundingRect(self) -> QRectF:  # noqa: D102
+        return self._rect
+
+    def paint(self, painter: QPainter, option, widget=None) -> None:  # noqa: D102
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        self.draw(painter)
+
+    def draw(self, painter: QPainter) -> None:
+        raise NotImplementedError
+
+
+class SkeletonLayer(_Layer):
+    """Skeleton edges. ``full=False``: the edges pruning keeps, coloured and widened by radius, with the graph
+    vertices as handles. ``full=True``: every edge thin, the ones pruning removes in :data:`PRUNED_AWAY`."""
+
+    def __init__(self, model: ViewerModel, *, full: bool) -> None:
+        super().__init__(model)
+        self.full = full
+        self.kept: list[tuple[int, list[QLineF]]] = []
+        self.removed: list[QLineF] = []
+        self.kept_plain: list[QLineF] = []
+        self.handles = np.zeros((0, 2))
+
+    def rebuild(self) -> None:
+        """Recompute the line lists from the model's skeleton and pruning."""
+        self.kept, self.removed, self.kept_plain = [], [], []
+        self.handles = np.zeros((0, 2))
+        doc = self.model.document
+        if doc is not None:
+            sk = doc.skeleton
+            shown = self.model.shown_edges
+            n_edges = len(sk.edge_nodes)
+            if len(shown) != n_edges:
+                shown = np.ones(n_edges, dtype=bool)
+            kept_edges = np.flatnonzero(shown)
+            segs, radii = drawing.edge_segments(sk, kept_edges)
+            r_max = float(np.max(sk.node_radius)) if len(sk.node_radius) else 1.0
+            if self.full:
+                self.kept_plain = drawing.lines_of(segs)
+                rsegs, _ = drawing.edge_segments(sk, np.flatnonzero(~shown))
+                self.removed = drawing.lines_of(rsegs)
+            else:
+                self.kept = drawing.binned_lines(segs, radii, r_max)
+                ends = np.asarray(sk.edge_nodes)[kept_edges].ravel()
+                self.handles = np.asarray(sk.nodes)[np.unique(ends)] if len(ends) else np.zeros((0, 2))
+        self.update()
+
+    def draw(self, painter: QPainter) -> None:
+        if self.full:
+            painter.setPen(cosmetic(FULL_KEPT, 1.0))
+            painter.drawLines(self.kept_plain)
+            painter.setPen(cosmetic(PRUNED_AWAY, 1.2))
+            painter.drawLines(self.removed)
+            return
+        for b, lines in self.kept:
+            t = (b + 0.5) / drawing.RADIUS_BINS
+            painter.setPen(cosmetic(drawing.radius_colour(t), 1.5 + 3.0 * t))
+            painter.drawLines(lines)
+        draw_handles(painter, self.handles, 6.0, cosmetic(QColor(20, 20, 20), 1.0), QBrush(QColor(255, 255, 255)))
+
+
+class CirclesLayer(_Layer):
+    """Inscribed circles at the vertices of the pruned skeleton."""
+
+    def __init__(self, model: ViewerModel) -> None:
+        super().__init__(model)
+        self.circles = np.zeros((0, 3))
+
+    def rebuild(self) -> None:
+        doc = self.model.document
+        self.circles = np.zeros((0, 3))
+        if doc is not None:
+            sk = doc.skeleton
+            shown = self.model.shown_edges
+            if len(shown) == len(sk.edge_nodes) and shown.any():
+                nodes = np.unique(np.asarray(sk.edge_nodes)[shown].ravel())
+                xyr = np.column_stack([np.asarray(sk.nodes)[nodes], np.asarray(sk.node_radius)[nodes]])
+                self.circles = xyr[xyr[:, 2] > 0.5]
+        self.update()
+
+    def draw(self, painter: QPainter) -> None:
+        painter.setPen(cosmetic(QColor(40, 120, 220, 160), 1.0))
+        painter.setBrush(QBrush(QColor(40, 120, 220, 25)))
+        for x, y, r in self.circles.tolist():
+            painter.drawEllipse(QPointF(x, y), r, r)
+
+
+class OverlayLayer(_Layer):
+    """What the user is doing: the joint under the cursor, the selection with its sides, the fragment that would
+    turn, the drag preview (image piece and outline), the polygon being drawn."""
+
+    def __init__(self, model: ViewerModel) -> None:
+        super().__init__(model)
+        self.pixmap: QPixmap | None = None
+        self.background = QColor(255, 255, 255)
+        self.show_image = True
+        self.side_lines: list[list[QLineF]] = []
+        self._paths: dict[int, QPainterPath] = {}
+
+    def set_image(self, pixmap: QPixmap | None, background: QColor) -> None:
+        self.pixmap = pixmap
+        self.background = background
+
+    def rebuild_selection(self) -> None:
+        """Line lists of each side's fragment of the skeleton (from the core's walk)."""
+        self.side_lines = []
+        sel, doc = self.model.selection, self.model.document
+        if sel is not None and doc is not None:
+            sk = doc.skeleton
+            for side in sel.sides:
+                walk = sk.walk(sel.joint_point, side)
+                segs, _ = drawing.edge_segments(sk, np.asarray(walk.edges, dtype=int))
+                lines = drawing.lines_of(segs)
+                lines += self._partial(sk, sel.joint_point, side)
+                self.side_lines.append(lines)
+        self.update()
+
+    @staticmethod
+    def _partial(sk, p, side) -> list[QLineF]:
+        """The piece of the side's own edge from the joint to the side's far node (display)."""
+        pts = np.asarray(sk.edge_points(side.edge))[:, :2]
+        u = int(sk.edge_nodes[side.edge][0])
+        if side.towards == u:
+            pts = pts[::-1]
+        i = int(np.argmin(np.hypot(pts[:, 0] - p.x, pts[:, 1] - p.y)))
+        piece = np.vstack([[p.x, p.y], pts[i + 1 :]]) if i + 1 < len(pts) else np.array([[p.x, p.y], pts[-1]])
+        return drawing.lines_of(np.hstack([piece[:-1], piece[1:]]))
+
+    def _path(self, geom) -> QPainterPath:
+        key = id(geom)
+        path = self._paths.get(key)
+        if path is None:
+            if len(self._paths) > 32:
+                self._paths.clear()
+            path = drawing.geometry_path(geom)
+            self._paths[key] = path
+        return path
+
+    def draw(self, painter: QPainter) -> None:
+        m = self.model
+        if m.mode is Mode.DRAW:
+            self._draw_polygon(painter)
+            return
+        if m.preview is not None:
+            self._draw_preview(painter)
+        elif m.hover is not None and m.hover.cut is not None:
+            colour = QColor(self._side_colour())
+            colour.setAlpha(60)
+            painter.setPen(cosmetic(self._side_colour(), 1.5, Qt.PenStyle.DashLine))
+            painter.setBrush(QBrush(colour))
+            painter.drawPath(self._path(m.hover.cut.moving))
+        if m.selection is not None:
+            sel = m.selection
+            for i, lines in enumerate(self.side_lines):
+                chosen = i == sel.side_index
+                painter.setPen(cosmetic(SIDE_COLOURS[i % len(SIDE_COLOURS)], 4.0 if chosen else 2.5))
+                painter.drawLines(lines)
+            p = sel.joint_point
+            self._draw_joint(painter, p.x, p.y, p.r, QColor(230, 30, 30), sel.side.tangents)
+        if m.hover is not None and m.hover.joint_point is not None and m.preview is None:
+            p = m.hover.joint_point
+            self._draw_joint(painter, p.x, p.y, p.r, HOVER, p.tangents)
+
+    def _side_colour(self) -> QColor:
+        sel = self.model.selection
+        hov = self.model.hover
+        if sel is None or hov is None or hov.cut is None:
+            return SIDE_COLOURS[0]
+        side = hov.cut.joint.side
+        for i, s in enumerate(sel.sides):
+            if s.edge == side.edge and s.towards == side.towards:
+                return SIDE_COLOURS[i % len(SIDE_COLOURS)]
+        return SIDE_COLOURS[0]
+
+    def _draw_joint(self, painter: QPainter, x: float, y: float, r: float, colour: QColor, tangents) -> None:
+        fill = QColor(colour)
+        fill.setAlpha(40)
+        painter.setPen(cosmetic(colour, 2.0))
+        painter.setBrush(QBrush(fill))
+        painter.drawEllipse(QPointF(x, y), r, r)
+        painter.setPen(cosmetic(colour, 1.0, Qt.PenStyle.DashLine))
+        for tx, ty in np.asarray(tangents).reshape(-1, 2).tolist():
+            painter.drawLine(QLineF(x, y, tx, ty))
+        draw_handles(painter, np.array([[x, y]]), 9.0, cosmetic(QColor(0, 0, 0), 1.5), QBrush(colour))
+
+    def _draw_preview(self, painter: QPainter) -> None:
+        p = self.model.preview
+        cut = p.cut
+        cx, cy = float(cut.centre[0]), float(cut.centre[1])
+        moving = self._path(cut.moving)
+        if self.show_image and self.pixmap is not None:
+            # display only: the old piece is painted over with the background, the joint's disk laid back, and
+            # the piece of the picture drawn turned (the applied result is the core's render)
+            painter.save()
+            painter.setPen(Qt.PenStyle.NoPen)
+            painter.setBrush(QBrush(self.background))
+            painter.drawPath(moving)
+            painter.setClipPath(self._path(cut.disk))
+            painter.drawPixmap(QPointF(-0.5, -0.5), self.pixmap)
+            painter.restore()
+            painter.save()
+            painter.setTransform(preview_transform(cx, cy, p.angle), True)
+            painter.setClipPath(moving)
+            src = (
+                moving.boundingRect()
+                .adjusted(-1, -1, 1, 1)
+                .intersected(QRectF(-0.5, -0.5, self.pixmap.width(), self.pixmap.height()))
+            )
+            painter.drawPixmap(src, self.pixmap, src.translated(0.5, 0.5))
+            painter.restore()
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.setPen(cosmetic(QColor(255, 255, 255), 3.0))
+        figure_path = self._path(p.figure)
+        painter.drawPath(figure_path)
+        painter.setPen(cosmetic(QColor(230, 30, 30), 1.5))
+        painter.drawPath(figure_path)
+        draw_handles(painter, np.array([[cx, cy]]), 9.0, cosmetic(QColor(0, 0, 0), 1.5), QBrush(QColor(230, 30, 30)))
+
+    def _draw_polygon(self, painter: QPainter) -> None:
+        pts = list(self.model.draw_points)
+        if not pts:
+            return
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.setPen(cosmetic(QColor(20, 120, 220), 2.0))
+        painter.drawPolyline([QPointF(x, y) for x, y in pts])
+        if self.model.draw_cursor is not None:
+            painter.setPen(cosmetic(QColor(20, 120, 220), 1.0, Qt.PenStyle.DashLine))
+            cx, cy = self.model.draw_cursor
+            painter.drawLine(QLineF(pts[-1][0], pts[-1][1], cx, cy))
+            painter.drawLine(QLineF(cx, cy, pts[0][0], pts[0][1]))
+        draw_handles(painter, np.array(pts), 7.0, cosmetic(QColor(0, 0, 0), 1.0), QBrush(QColor(20, 120, 220)))
+
+
+def preview_transform(cx: float, cy: float, angle: float) -> QTransform:
+    """The display transform turning the scene by ``angle`` degrees counter-clockwise on screen about (cx, cy).
+
+    Qt's ``rotate`` turns clockwise on a y-down screen for positive degrees, hence the minus sign.
+    """
+    t = QTransform()
+    t.translate(cx, cy)
+    t.rotate(-angle)
+    t.translate(-cx, -cy)
+    return t
