@@ -172,6 +172,57 @@ def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) 
     return best
 
 
+def rest_arc_degrees(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> float:
+    """The angle (degrees) of the joint circle's arc that borders the rest when ``side`` turns.
+
+    Near a disk laid back by an earlier rotation the skeleton has clusters of vertices joined by short
+    spokes to the disk polygon's corners; at some of them the side towards the target has both tangent
+    points on the same short piece of arc, and the cut would keep only a sliver: the rest arc is tiny.
+    """
+    o = np.array([point.x, point.y], dtype=float)
+    c = np.asarray(side.tangents, dtype=float).reshape(2, 2) - o
+    n = np.hypot(c[:, 0], c[:, 1])
+    if not np.all(n > 0):
+        return 0.0
+    u1, u2 = c[0] / n[0], c[1] / n[1]
+    between = math.degrees(math.acos(max(-1.0, min(1.0, float(u1 @ u2)))))
+    try:
+        d = _tangent_direction(skeleton, point, side)
+    except DeformationError:
+        return 0.0
+    moving = between if float(d @ (u1 + u2)) >= 0.0 else 360.0 - between
+    return 360.0 - moving
+
+
+#: A cut whose rest keeps less than this arc of the joint circle (degrees) is a degenerate one (see
+#: :func:`rest_arc_degrees`); :func:`resolve_joint` then looks at the other vertices within the snap radius.
+MIN_REST_ARC = 45.0
+
+
+def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, snap: float = 4.0) -> Joint:
+    """The joint and side for a rotation at (x, y) towards (tx, ty): :func:`snap_joint` and
+    :func:`choose_side`, except that a vertex whose cut would keep only a sliver of the rest (a spoke vertex
+    inside an earlier joint disk, see :func:`rest_arc_degrees`) gives way to the next vertex within ``snap``
+    px, or to the nearest point inside an edge. Raises :class:`SkeletonError` when (x, y) is too far.
+    """
+    first = snap_joint(skeleton, x, y, snap=snap)
+    side = choose_side(skeleton, first, tx, ty)
+    if first.node is None or rest_arc_degrees(skeleton, first, side) >= MIN_REST_ARC:
+        return Joint(first, side)
+    nodes = np.asarray(skeleton.nodes, dtype=float)
+    d = np.hypot(nodes[:, 0] - x, nodes[:, 1] - y)
+    order = [int(k) for k in np.argsort(d) if d[k] <= snap and int(k) != first.node]
+    candidates = [skeleton.nearest_point(nodes[k, 0], nodes[k, 1], snap=1e-9) for k in order]
+    candidates.append(skeleton.nearest_point(x, y, snap=0.0))
+    for point in candidates:
+        if point.r < MIN_JOINT_RADIUS:
+            continue
+        s = choose_side(skeleton, point, tx, ty)
+        if rest_arc_degrees(skeleton, point, s) >= MIN_REST_ARC:
+            return Joint(point, s)
+    return Joint(first, side)
+
+
 @dataclass(frozen=True)
 class Cut:
     """The figure cut at a joint: ``moving`` (M_s) turns around ``centre``, ``rest`` stays, ``disk`` fills.
