@@ -16,7 +16,6 @@ from PIL import Image
 
 from medialedit.core.atomic import write_atomic, write_text_atomic
 from medialedit.core.errors import MedialEditError
-from medialedit.core.render import Motion, document_motions, render, render_figure
 from medialedit.core.svg import SvgDocument
 
 
@@ -28,6 +27,8 @@ def _png_bytes(rgba: np.ndarray) -> bytes:
 
 def export_png(document, path: str | os.PathLike, *, antialias: bool = False, background: str = "border") -> Path:
     """Write the rendered document (see :func:`medialedit.core.render.render`) as a PNG."""
+    from medialedit.core.render import render
+
     data = _png_bytes(render(document, antialias=antialias, background=background))
     return write_atomic(path, lambda f: f.write(data))
 
@@ -53,6 +54,7 @@ def export_svg(
     skeleton's vertices, ``picture`` the rendered image under everything.
     """
     from medialedit.core.prune import prune
+    from medialedit.core.render import render
 
     w, h = document.size
     skeleton = document.skeleton
@@ -110,6 +112,8 @@ def export_json(document, path: str | os.PathLike) -> Path:
 def gif_frames(document, *, frames_per_rotation: int = 12, antialias: bool = True) -> list[np.ndarray]:
     """The frames (H, W, 4) of the session's animation: the start, then each applied rotation played from 0
     to its angle in ``frames_per_rotation`` steps (the last frame of each is the applied result)."""
+    from medialedit.core.render import Motion, document_motions, render_figure
+
     if frames_per_rotation < 1:
         raise MedialEditError(f"frames per rotation must be at least 1, got {frames_per_rotation}")
     steps = document.steps

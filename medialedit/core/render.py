@@ -218,8 +218,10 @@ def _source_kind(document) -> tuple[str, np.ndarray, np.ndarray]:
 
 
 def _mode_colour(pixels: np.ndarray) -> np.ndarray:
-    values, counts = np.unique(pixels.reshape(-1, 4), axis=0, return_counts=True)
-    return values[int(np.argmax(counts))].astype(np.uint8)
+    """The most frequent RGBA colour of pixels (..., 4) uint8."""
+    flat = np.ascontiguousarray(pixels.reshape(-1, 4)).view(np.uint32).ravel()
+    values, counts = np.unique(flat, return_counts=True)
+    return values[int(np.argmax(counts)) : int(np.argmax(counts)) + 1].view(np.uint8).copy()
 
 
 def _border_colour(rgba: np.ndarray) -> np.ndarray:
@@ -347,3 +349,20 @@ def render_preview(
     """The picture during a drag: the document with ``cut`` (from ``begin_preview``) turned by ``angle_deg``."""
     motions = document_motions(document) + [Motion.from_cut(cut, angle_deg)]
     return render_figure(document, cut.figure_at(angle_deg), motions, antialias=antialias, background=background)
+
+
+# The contract lists the exports beside render; they live in medialedit.core.export (imported last: it uses
+# this module).
+from medialedit.core.export import export_gif, export_json, export_png, export_svg  # noqa: E402
+
+__all__ = [
+    "Motion",
+    "export_gif",
+    "export_json",
+    "export_png",
+    "export_svg",
+    "map_back",
+    "render",
+    "render_figure",
+    "render_preview",
+]
