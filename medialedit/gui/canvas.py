@@ -37,7 +37,7 @@ class Canvas(QGraphicsView):
         self.model = model
         self.setScene(QGraphicsScene(self))
         self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.AnchorUnderMouse)
+        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
         self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
         self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
         self.setBackgroundBrush(QBrush(QColor(96, 96, 100)))
@@ -121,11 +121,17 @@ class Canvas(QGraphicsView):
         """Screen pixels per image pixel."""
         return float(self.transform().m11())
 
-    def zoom(self, factor: float) -> None:
-        """Zoom by ``factor`` around the cursor (within limits)."""
+    def zoom(self, factor: float, around: QPointF | None = None) -> None:
+        """Zoom by ``factor`` (within limits), keeping the image point under viewport position ``around`` (by
+        default the centre of the view) where it is."""
         s = self.scale_factor()
         factor = min(max(factor, MIN_SCALE / s), MAX_SCALE / s)
+        pos = QPointF(self.viewport().rect().center()) if around is None else QPointF(around)
+        fixed = self.mapToScene(pos.toPoint())
+        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
         self.scale(factor, factor)
+        moved = QPointF(self.mapFromScene(fixed)) - pos
+        self._pan_by(moved * -1.0)
 
     def fit(self) -> None:
         """Fit the image (or the figure) to the window."""
@@ -138,7 +144,7 @@ class Canvas(QGraphicsView):
     def wheelEvent(self, event: QWheelEvent) -> None:
         steps = event.angleDelta().y() / 120.0
         if steps:
-            self.zoom(ZOOM_STEP**steps)
+            self.zoom(ZOOM_STEP**steps, event.position())
         event.accept()
 
     def _pan_by(self, delta: QPointF) -> None:
@@ -230,6 +236,11 @@ class Canvas(QGraphicsView):
 
     def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:
         if self.model.mode is Mode.DRAW and event.button() == Qt.MouseButton.LeftButton:
+            # the press of a double click has normally added this vertex already; add it if not
+            _pos, x, y = self._scene_xy(event)
+            pts = self.model.draw_points
+            if not pts or np.hypot(pts[-1][0] - x, pts[-1][1] - y) * self.scale_factor() > 2.0:
+                self.model.draw_add(x, y)
             self.close_polygon()
             event.accept()
             return

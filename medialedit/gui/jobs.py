@@ -35,17 +35,29 @@ class Job(QRunnable):
 
 
 class JobRunner(QObject):
-    """Starts jobs and keeps them alive until they report; ``busy_changed(bool)`` while any is running."""
+    """Starts jobs and keeps them alive until they report.
+
+    A *blocking* job (one that changes the document) makes the runner :attr:`busy`: the window then takes no
+    edits. A non-blocking one (a picture being rendered) only shows the busy indicator. ``busy_changed(bool)``
+    and ``active_changed(bool)`` tell when those states change.
+    """
 
     busy_changed = Signal(bool)
+    active_changed = Signal(bool)
 
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
-        self._running: set[Job] = set()
+        self._running: dict[Job, bool] = {}
         self.pool = QThreadPool.globalInstance()
 
     @property
     def busy(self) -> bool:
+        """A blocking job is running."""
+        return any(self._running.values())
+
+    @property
+    def active(self) -> bool:
+        """Any job is running."""
         return bool(self._running)
 
     def start(
@@ -53,23 +65,29 @@ class JobRunner(QObject):
         fn: Callable[[], object],
         on_done: Callable[[object], None],
         on_failed: Callable[[BaseException], None],
+        *,
+        blocking: bool = True,
     ) -> Job:
         """Run ``fn`` off the UI thread, then ``on_done(result)`` or ``on_failed(err)`` on the UI thread."""
         job = Job(fn)
-        was_busy = self.busy
-        self._running.add(job)
+        was_busy, was_active = self.busy, self.active
+        self._running[job] = blocking
 
         def finish(callback, value):
-            self._running.discard(job)
+            self._running.pop(job, None)
             try:
                 callback(value)
             finally:
-                if not self.busy:
+                if blocking and not self.busy:
                     self.busy_changed.emit(False)
+                if not self.active:
+                    self.active_changed.emit(False)
 
         job.signals.done.connect(lambda r: finish(on_done, r))
         job.signals.failed.connect(lambda e: finish(on_failed, e))
-        if not was_busy:
+        if blocking and not was_busy:
             self.busy_changed.emit(True)
+        if not was_active:
+            self.active_changed.emit(True)
         self.pool.start(job)
         return job

@@ -49,7 +49,7 @@ def _exporter(name: str):
     """The core's export function ``name`` (``export_png``, ``export_svg``)."""
     import importlib
 
-    for module in ("medialedit.core.export", "medialedit.core.render"):
+    for module in ("medialedit.core.render", "medialedit.core.export"):
         try:
             fn = getattr(importlib.import_module(module), name, None)
         except ModuleNotFoundError:
@@ -145,6 +145,7 @@ class MainWindow(QMainWindow):
         self.panel.apply_angle_requested.connect(self.apply_angle)
         self.panel.binarize_requested.connect(self.binarize)
         self.jobs.busy_changed.connect(self._on_busy)
+        self.jobs.active_changed.connect(self._on_active)
         self.undo_stack.cleanChanged.connect(self._on_clean)
         self.undo_stack.indexChanged.connect(self._on_index)
         self._update_title()
@@ -289,9 +290,16 @@ class MainWindow(QMainWindow):
         """A job is running (the document must not be touched)."""
         return self.jobs.busy
 
+    @property
+    def idle(self) -> bool:
+        """No job at all is running (nor a picture being rendered)."""
+        return not self.jobs.active
+
+    def _on_active(self, active: bool) -> None:
+        self.busy_bar.setVisible(active)
+
     def _on_busy(self, busy: bool) -> None:
         self.model.busy = busy
-        self.busy_bar.setVisible(busy)
         if busy:
             self.statusBar().showMessage("Working...")
         elif self.statusBar().currentMessage() == "Working...":
@@ -385,7 +393,7 @@ class MainWindow(QMainWindow):
             if generation == self._image_generation:
                 self.model.set_image(rgba)
 
-        self.jobs.start(lambda: render(doc), done, lambda err: self._failed(err, "Rendering"))
+        self.jobs.start(lambda: render(doc), done, lambda err: self._failed(err, "Rendering"), blocking=False)
 
     def open_path(self, path: str) -> None:
         """Open an image or a saved session (``.json``) off the UI thread; errors become a message box."""

@@ -1,0 +1,77 @@
+"""Fixtures of the editor tests: a window with its own settings file, captured message boxes, test images."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image
+from PySide6.QtCore import QPoint, QPointF, QSettings, Qt
+from PySide6.QtWidgets import QMessageBox
+
+# A T on a 260 x 160 canvas: a horizontal bar (rows 100..120, columns 30..230) and a stem going up from it
+# (columns 160..180, rows 40..100). Pixel centres at integers, black figure on white.
+T_SIZE = (260, 160)
+
+
+def t_mask() -> np.ndarray:
+    mask = np.zeros((T_SIZE[1], T_SIZE[0]), dtype=bool)
+    mask[100:121, 30:231] = True
+    mask[40:100, 160:181] = True
+    return mask
+
+
+@pytest.fixture
+def t_png(tmp_path):
+    path = tmp_path / "tee.png"
+    Image.fromarray(np.where(t_mask(), 0, 255).astype(np.uint8), mode="L").save(path)
+    return str(path)
+
+
+@pytest.fixture
+def messages(monkeypatch):
+    """Every message box the editor would show, as (kind, text); none of them blocks."""
+    shown: list[tuple[str, str]] = []
+
+    def fake(kind):
+        def box(parent, title, text, *args, **kwargs):
+            shown.append((kind, text))
+            return QMessageBox.StandardButton.Ok
+
+        return staticmethod(box)
+
+    for kind in ("warning", "critical", "information", "question"):
+        monkeypatch.setattr(QMessageBox, kind, fake(kind))
+    return shown
+
+
+@pytest.fixture
+def window(qtbot, tmp_path, messages):
+    from medialedit.gui.window import MainWindow
+
+    w = MainWindow(QSettings(str(tmp_path / "settings.ini"), QSettings.Format.IniFormat))
+    qtbot.addWidget(w)
+    w.resize(1000, 700)
+    w.show()
+    qtbot.waitExposed(w)
+    yield w
+    qtbot.waitUntil(lambda: w.idle, timeout=30_000)
+
+
+def wait_idle(qtbot, window, timeout: int = 30_000) -> None:
+    """Wait until the window's jobs (opening, rotating, rendering, exporting) have finished."""
+    qtbot.waitUntil(lambda: window.idle, timeout=timeout)
+
+
+def view_point(canvas, x: float, y: float) -> QPoint:
+    """The viewport pixel showing the image point (x, y)."""
+    return canvas.mapFromScene(QPointF(x, y))
+
+
+def scene_point(canvas, p: QPoint) -> tuple[float, float]:
+    """The image point the canvas sees under viewport pixel ``p`` (what a click there means)."""
+    s = canvas.mapToScene(p)
+    return s.x(), s.y()
+
+
+def left() -> Qt.MouseButton:
+    return Qt.MouseButton.LeftButton

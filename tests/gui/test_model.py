@@ -1,0 +1,241 @@
+"""The viewer model without any widget: selection, hover, drag preview, rotations, pruning, drawing.
+
+Oracles: the core's own functions called directly (snap_joint, choose_side, cut_fragment, rotate_fragment,
+prune), analytic rotations of points (core.geometry.rotate_points) and shapely areas.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given
+from hypothesis import strategies as st
+from shapely.geometry import Polygon
+
+from medialedit.core.deform import Joint, choose_side, rotate_fragment, snap_joint
+from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.errors import DeformationError, MedialEditError
+from medialedit.core.geometry import rotate_points
+from medialedit.core.prune import prune
+from medialedit.core.skeleton import build_skeleton
+from medialedit.gui.model import LAYERS, Mode, ViewerModel, mouse_angle, snap_angle, wrap_angle
+
+# A T: a horizontal bar (y 100..120) with a stem going up (x 160..180, y 40..100).
+T_SHAPE = np.array([[30, 100], [160, 100], [160, 40], [180, 40], [180, 100], [230, 100], [230, 120], [30, 120]], float)
+STEM = (170.0, 70.0)  # a point on the stem's skeleton, inside an edge
+STEM_TIP = (170.0, 48.0)  # a point of the stem's fragment, above the joint
+
+
+def same_figure(a, b, tol: float = 1e-6) -> bool:
+    """Two figures cover the same region (symmetric difference of negligible area)."""
+    return shapely.symmetric_difference(a, b).area <= tol * max(a.area, 1.0)
+
+
+@pytest.fixture
+def model() -> ViewerModel:
+    m = ViewerModel()
+    m.set_document(EditDocument.from_polygon(T_SHAPE, size=(260, 160)))
+    return m
+
+
+def record(signal) -> list:
+    calls: list = []
+    signal.connect(lambda *a: calls.append(a))
+    return calls
+
+
+# ------------------------------------------------------------------------------------------- angles
+@given(
+    st.floats(-50, 50),
+    st.floats(-50, 50),
+    st.floats(0, 2 * math.pi),
+    st.floats(0, 2 * math.pi),
+    st.floats(1, 100),
+)
+def test_drag_angle_turns_the_press_point_onto_the_mouse_ray(cx, cy, a0, a1, radius):
+    """The angle made from two mouse positions, applied with the core's rotation, brings the press point onto the
+    ray from the centre through the current mouse position."""
+    start = (cx + radius * math.cos(a0), cy + radius * math.sin(a0))
+    now = (cx + 2 * radius * math.cos(a1), cy + 2 * radius * math.sin(a1))
+    angle = wrap_angle(mouse_angle((cx, cy), now) - mouse_angle((cx, cy), start))
+    turned = rotate_points(np.array([start]), (cx, cy), angle)[0]
+    direction = np.array(now) - (cx, cy)
+    expected = np.array([cx, cy]) + radius * direction / np.linalg.norm(direction)
+    assert np.allclose(turned, expected, atol=1e-6 * radius)
+    assert -180.0 < angle <= 180.0
+
+
+def test_screen_angles_and_snapping():
+    # y grows downwards: a point straight above the centre is at +90 degrees on screen
+    assert mouse_angle((0, 0), (0, -5)) == pytest.approx(90.0)
+    assert mouse_angle((0, 0), (-3, 0)) == pytest.approx(180.0)
+    assert wrap_angle(270.0) == pytest.approx(-90.0)
+    assert wrap_angle(-180.0) == pytest.approx(180.0)
+    assert snap_angle(22.4) == 15.0 and snap_angle(22.6) == 30.0 and snap_angle(-8.0) == -15.0
+
+
+# ----------------------------------------------------------------------------------- selection, hover
+def test_select_is_the_cores_snapped_joint_and_its_sides(model):
+    calls = record(model.selection_changed)
+    sel = model.select(*STEM)
+    sk = model.document.skeleton
+    expected = snap_joint(sk, *STEM)
+    assert (sel.joint_point.x, sel.joint_point.y, sel.joint_point.r) == (expected.x, expected.y, expected.r)
+    assert [(s.edge, s.towards) for s in sel.sides] == [(s.edge, s.towards) for s in sk.sides(expected)]
+    assert calls
+    # the first side offered is the stem's tip (the smaller fragment): choose_side of a stem point agrees
+    tip_side = choose_side(sk, expected, *STEM_TIP)
+    assert (sel.side.edge, sel.side.towards) == (tip_side.edge, tip_side.towards)
+
+
+def test_side_target_maps_back_to_each_side(model):
+    model.select(*STEM)
+    sk = model.document.skeleton
+    for i, side in enumerate(model.selection.sides):
+        model.set_side(i)
+        tx, ty = model.side_target(model.selection.side)
+        back = choose_side(sk, model.selection.joint_point, tx, ty)
+        assert (back.edge, back.towards) == (side.edge, side.towards)
+
+
+def test_click_selects_near_the_skeleton_chooses_side_inside_and_clears_outside(model):
+    model.click_at(*STEM, tolerance=3.0)
+    assert model.selection is not None
+    first = model.selection.side_index
+    # a click inside the bar, far from the skeleton at this tolerance: the side whose fragment holds it
+    model.click_at(60.0, 103.0, tolerance=1.0)
+    sk = model.document.skeleton
+    side = choose_side(sk, model.selection.joint_point, 60.0, 103.0)
+    assert (model.selection.side.edge, model.selection.side.towards) == (side.edge, side.towards)
+    assert model.selection.side_index != first
+    model.click_at(5.0, 5.0, tolerance=3.0)  # empty canvas
+    assert model.selection is None
+
+
+def test_hover_near_skeleton_shows_joint_and_fragment(model):
+    h = model.hover_at(STEM[0] + 1.0, STEM[1], tolerance=3.0)
+    expected = snap_joint(model.document.skeleton, STEM[0] + 1.0, STEM[1])
+    assert h.joint_point is not None and (h.joint_point.x, h.joint_point.y) == (expected.x, expected.y)
+    assert h.cut is None  # nothing selected yet: no fragment to show
+    assert h.radius == pytest.approx(model.document.skeleton.nearest_point(STEM[0] + 1.0, STEM[1]).r)
+    model.select(*STEM)
+    h = model.hover_at(*STEM_TIP, tolerance=1.0)
+    cut = model.document.begin_preview(*STEM, *STEM_TIP)
+    assert h.cut is not None and same_figure(h.cut.moving, cut.moving)
+    # the moving fragment holds the hovered point, the rest does not
+    assert h.cut.moving.buffer(1e-6).covers(shapely.Point(*STEM_TIP))
+    h = model.hover_at(5.0, 5.0, tolerance=3.0)
+    assert h.joint_point is None and h.radius is None
+
+
+# ------------------------------------------------------------------------------------------- drag
+def test_drag_preview_follows_core_and_release_applies_the_same_rotation(model):
+    model.select(*STEM)
+    calls = record(model.preview_changed)
+    model.begin_drag(*STEM_TIP)
+    cx, cy = model.preview.cut.centre
+    target = (cx + 30.0, cy - 10.0)
+    angle = model.drag_to(*target)
+    expected_angle = math.degrees(math.atan2(-(target[1] - cy), target[0] - cx)) - math.degrees(
+        math.atan2(-(STEM_TIP[1] - cy), STEM_TIP[0] - cx)
+    )
+    assert angle == pytest.approx(wrap_angle(expected_angle))
+    cut = model.document.begin_preview(*STEM, *STEM_TIP)
+    assert same_figure(model.preview.figure, cut.figure_at(angle))
+    assert len(calls) >= 2
+    rotation = model.finish_drag()
+    assert model.preview is None
+    assert rotation == Rotation(*STEM, *STEM_TIP, angle)
+    before = model.document.figure
+    model.apply(rotation)
+    # the core, called directly, gives the same new figure
+    sk = build_skeleton(before)
+    point = snap_joint(sk, *STEM)
+    expected = rotate_fragment(sk, Joint(point, choose_side(sk, point, *STEM_TIP)), angle)
+    assert same_figure(model.document.figure, expected)
+    assert not same_figure(model.document.figure, before)
+    assert model.document.operations == (rotation,)
+    assert model.rebuild_ms is not None and model.rebuild_ms >= 0
+
+
+def test_shift_snaps_and_escape_cancels(model):
+    model.select(*STEM)
+    model.begin_drag(*STEM_TIP)
+    cx, cy = model.preview.cut.centre
+    angle = model.drag_to(cx + 20.0, cy - 13.0, snap=True)
+    assert angle % 15.0 == pytest.approx(0.0) and angle != 0.0
+    assert same_figure(model.preview.figure, model.preview.cut.figure_at(angle))
+    model.cancel_drag()
+    assert model.preview is None and model.finish_drag() is None
+    assert model.document.operations == ()
+
+
+def test_numeric_rotation_of_selected_side(model):
+    model.select(*STEM)
+    rotation = model.rotation_for_selection(30.0)
+    sk = model.document.skeleton
+    joint = Joint(model.selection.joint_point, model.selection.side)
+    expected = rotate_fragment(sk, joint, 30.0)
+    model.apply(rotation)
+    assert same_figure(model.document.figure, expected)
+    model.undo()
+    assert same_figure(model.document.figure, sk.figure)
+    model.redo()
+    assert same_figure(model.document.figure, expected)
+
+
+def test_drag_without_selection_and_loop_joint_are_refused():
+    m = ViewerModel()
+    with pytest.raises(MedialEditError):
+        m.begin_drag(1.0, 1.0)
+    ring = Polygon([(10, 10), (90, 10), (90, 90), (10, 90)], [[(30, 30), (30, 70), (70, 70), (70, 30)]])
+    ring = shapely.orient_polygons(ring)
+    sk = build_skeleton(ring)
+    m.set_document(EditDocument(ring, sk, size=(100, 100)))
+    m.select(50.0, 20.0)  # on the loop around the hole
+    with pytest.raises(DeformationError):
+        m.begin_drag(50.0, 12.0)
+    assert m.preview is None and m.document.operations == ()
+    with pytest.raises(DeformationError):
+        m.rotation_for_selection(float("nan"))  # a bad angle is refused by the core's Rotation
+    with pytest.raises(DeformationError):
+        m.apply(m.rotation_for_selection(20.0))
+    assert m.document.operations == () and same_figure(m.document.figure, ring)
+
+
+# -------------------------------------------------------------------------------- layers, pruning
+def test_layers_and_prune_threshold(model):
+    assert set(model.layers) == set(LAYERS)
+    calls = record(model.layers_changed)
+    model.set_layer("circles", True)
+    assert model.layers["circles"] and calls
+    with pytest.raises(KeyError):
+        model.set_layer("nonsense", True)
+    pruned = record(model.prune_changed)
+    for eps in (0.0, 3.0, 12.0):
+        model.set_prune_eps(eps)
+        assert np.array_equal(model.shown_edges, prune(model.document.skeleton, eps))
+    assert len(pruned) == 3
+    info = model.figure_info()
+    assert info["components"] == 1 and info["holes"] == 0
+    assert info["vertices"] == len(model.document.skeleton.nodes)
+
+
+# ------------------------------------------------------------------------------------------ drawing
+def test_draw_polygon_points_and_mode():
+    m = ViewerModel()
+    m.set_mode(Mode.DRAW)
+    for p in [(10, 10), (60, 12), (99, 99), (55, 70)]:
+        m.draw_add(*p)
+    m.draw_pop()
+    m.draw_move(30, 40)
+    assert m.draw_cursor == (30.0, 40.0)
+    pts = m.draw_take()
+    assert pts.tolist() == [[10, 10], [60, 12], [99, 99]]
+    assert m.draw_points == [] and m.draw_cursor is None
+    m.draw_add(1, 1)
+    m.set_mode(Mode.ROTATE)  # leaving draw mode discards a half-drawn polygon
+    assert m.draw_points == []
