@@ -114,17 +114,20 @@ class EditDocument:
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def from_image(cls, path: str | os.PathLike, mask_options: MaskOptions | None = None) -> EditDocument:
+    def from_image(
+        cls, path: str | os.PathLike, mask_options: MaskOptions | None = None, *, max_pixels: int | None = None
+    ) -> EditDocument:
         """Read the image at ``path``, mask it, trace its boundary and build the skeleton.
 
-        Raises :class:`ImageError`, :class:`FigureError` or :class:`SkeletonError` from those stages.
+        ``max_pixels`` overrides :func:`read_image`'s limit. Raises :class:`ImageError`, :class:`FigureError`
+        or :class:`SkeletonError` from those stages.
         """
         from medialedit.core.boundary import trace_boundary
-        from medialedit.core.image import MaskOptions, figure_mask, read_image
+        from medialedit.core.image import MaskOptions, read_image
 
         options = mask_options if mask_options is not None else MaskOptions()
-        source = read_image(str(path))
-        mask = figure_mask(source, **dataclasses.asdict(options))
+        source = read_image(str(path)) if max_pixels is None else read_image(str(path), max_pixels=max_pixels)
+        mask = options.apply(source)
         boundary = trace_boundary(mask)
         skeleton = build_skeleton(boundary.figure)
         return cls(
@@ -245,7 +248,7 @@ class EditDocument:
             "version": SESSION_VERSION,
             "size": list(self.size),
             "source": source,
-            "mask_options": dataclasses.asdict(self.mask_options) if self.mask_options is not None else None,
+            "mask_options": self.mask_options.to_dict() if self.mask_options is not None else None,
             "drawn": self.drawn.tolist() if self.drawn is not None else None,
             "operations": [op.as_dict() for op in self.operations],
         }
@@ -359,6 +362,6 @@ def _mask_options(value: Any, session: Path) -> MaskOptions:
     if not isinstance(value, dict) or not set(value) <= names:
         raise SessionError(f"session {session} has broken mask options")
     try:
-        return MaskOptions(**value)
-    except (TypeError, ValueError) as err:
+        return MaskOptions.from_dict(value)
+    except MedialEditError as err:
         raise SessionError(f"session {session} has broken mask options: {err}") from None

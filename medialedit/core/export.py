@@ -75,23 +75,29 @@ def export_svg(
 
 
 def skeleton_json_document(document) -> dict:
-    """The skeleton document of the skeleton command for the current figure (figure rings and full
-    skeleton), as a JSON-ready dict."""
+    """The document of ``medialedit skeleton --json`` for the current figure, as a JSON-ready dict:
+    ``{"image": {"width", "height"}, "figure": {"components", "holes", "area", "perimeter", "rings"},
+    "skeleton": {"nodes": [{"x", "y", "r", "degree"}], "edges": [{"u", "v", "points": [[x, y, r], ...]}]},
+    "operations": [...]}`` (the full skeleton; each edge's points run from node u to node v)."""
+    import shapely
+
     from medialedit.core.figure import figure_rings
 
     skeleton = document.skeleton
     figure = document.figure
     w, h = document.size
+    parts = list(shapely.get_parts(figure))
     nodes = np.asarray(skeleton.nodes)
     edges = []
     for e, (u, v) in enumerate(np.asarray(skeleton.edge_nodes)):
         edges.append({"u": int(u), "v": int(v), "points": np.asarray(skeleton.edge_points(e)).tolist()})
     return {
-        "width": w,
-        "height": h,
-        "operations": [op.as_dict() for op in document.operations],
+        "image": {"width": w, "height": h},
         "figure": {
+            "components": len(parts),
+            "holes": sum(len(p.interiors) for p in parts),
             "area": float(figure.area),
+            "perimeter": float(figure.length),
             "rings": [ring.tolist() for ring in figure_rings(figure)],
         },
         "skeleton": {
@@ -101,6 +107,7 @@ def skeleton_json_document(document) -> dict:
             ],
             "edges": edges,
         },
+        "operations": [op.as_dict() for op in document.operations],
     }
 
 
