@@ -222,10 +222,13 @@ def prepare_input(figure) -> SegmentInput:
     if not np.all(np.isfinite(coords)):
         raise FigureError("the figure has NaN or infinite coordinates")
     integer = bool(np.all(coords == np.rint(coords)))
-    if integer and np.abs(coords).max(initial=0) <= MAX_SCALED:
-        prepared = _from_integer_polygons(polys, 1.0)
-        if not segment_problems(*prepared.segments()):
-            return prepared
+    if integer and np.abs(coords).max(initial=0) <= MAX_SCALED and all(p.is_valid for p in polys):
+        try:
+            prepared = _from_integer_polygons(polys, 1.0)
+            if not segment_problems(*prepared.segments()):
+                return prepared
+        except FigureError:
+            pass
         # a broken integer figure: repair it once on the integer grid, as for the scaled path
         scale = 1.0
     else:
