@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QKeyEvent, QMouseEvent, QPainter, QWheelEvent
-from PySide6.QtWidgets import QGraphicsPathItem, QGraphicsPixmapItem, QGraphicsScene, QGraphicsView
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsPixmapItem, QGraphicsScene, QGraphicsView
 
 from medialedit.core.errors import MedialEditError
 from medialedit.gui import drawing
@@ -56,6 +56,10 @@ class Canvas(QGraphicsView):
         self.full_item = SkeletonLayer(model, full=True)
         self.pruned_item = SkeletonLayer(model, full=False)
         self.overlay = OverlayLayer(model)
+        # the static layers are painted once into pixmaps of their on-screen size and blitted while the overlay
+        # changes (a drag frame then repaints only the preview)
+        for item in (self.outline_item, self.circles_item, self.full_item, self.pruned_item):
+            item.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         for z, item in enumerate(
             [self.image_item, self.outline_item, self.circles_item, self.full_item, self.pruned_item, self.overlay]
         ):
@@ -84,8 +88,12 @@ class Canvas(QGraphicsView):
             return
         w, h = (int(v) for v in doc.size)
         rect = QRectF(-0.5, -0.5, w, h)
-        for item in (self.circles_item, self.full_item, self.pruned_item, self.overlay):
-            item.set_rect(rect.adjusted(-2 * w, -2 * h, 2 * w, 2 * h))
+        x0, y0, x1, y1 = doc.figure.bounds
+        r_max = float(np.max(doc.skeleton.node_radius)) if len(doc.skeleton.node_radius) else 0.0
+        extent = rect.united(QRectF(x0, y0, x1 - x0, y1 - y0)).adjusted(-r_max - 4, -r_max - 4, r_max + 4, r_max + 4)
+        for item in (self.circles_item, self.full_item, self.pruned_item):
+            item.set_rect(extent)
+        self.overlay.set_rect(rect.adjusted(-2 * w, -2 * h, 2 * w, 2 * h))
         self.scene().setSceneRect(rect.adjusted(-w, -h, w, h))
         self.outline_item.setPath(drawing.geometry_path(doc.figure))
         self.overlay.rebuild_selection()

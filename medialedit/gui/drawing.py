@@ -11,8 +11,9 @@ import numpy as np
 from PySide6.QtCore import QLineF, QPointF, Qt
 from PySide6.QtGui import QColor, QImage, QPainterPath, QPixmap, QPolygonF
 
-# A perceptually ordered ramp (dark blue -> teal -> yellow) for the radius of skeleton points.
-_RAMP = np.array([[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]], dtype=float)
+# A bright ramp (blue -> cyan -> green -> yellow -> orange) for the radius of skeleton points: readable on black
+# figures, and on light ones thanks to a dark halo under the lines.
+_RAMP = np.array([[70, 140, 255], [0, 215, 230], [80, 225, 70], [255, 220, 0], [255, 110, 30]], dtype=float)
 RADIUS_BINS = 12
 
 

@@ -27,6 +27,7 @@ PRUNED_AWAY = QColor(235, 90, 40)
 FULL_KEPT = QColor(120, 150, 200)
 OUTLINE = QColor(200, 30, 30)
 HOVER = QColor(255, 170, 0)
+HALO = QColor(0, 0, 0, 110)
 
 
 def cosmetic(colour: QColor, width: float = 1.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> QPen:
@@ -108,8 +109,10 @@ class SkeletonLayer(_Layer):
                 self.removed = drawing.lines_of(rsegs)
             else:
                 self.kept = drawing.binned_lines(segs, radii, r_max)
+                # handles at the vertices of the shown graph: branch points and ends (degree != 2 there)
                 ends = np.asarray(sk.edge_nodes)[kept_edges].ravel()
-                self.handles = np.asarray(sk.nodes)[np.unique(ends)] if len(ends) else np.zeros((0, 2))
+                degree = np.bincount(ends, minlength=len(sk.nodes))
+                self.handles = np.asarray(sk.nodes)[(degree > 0) & (degree != 2)]
         self.update()
 
     def draw(self, painter: QPainter) -> None:
@@ -119,6 +122,10 @@ class SkeletonLayer(_Layer):
             painter.setPen(cosmetic(PRUNED_AWAY, 1.2))
             painter.drawLines(self.removed)
             return
+        for b, lines in self.kept:
+            t = (b + 0.5) / drawing.RADIUS_BINS
+            painter.setPen(cosmetic(HALO, 3.5 + 3.0 * t))
+            painter.drawLines(lines)
         for b, lines in self.kept:
             t = (b + 0.5) / drawing.RADIUS_BINS
             painter.setPen(cosmetic(drawing.radius_colour(t), 1.5 + 3.0 * t))
@@ -174,9 +181,13 @@ class OverlayLayer(_Layer):
         sel, doc = self.model.selection, self.model.document
         if sel is not None and doc is not None:
             sk = doc.skeleton
+            shown = self.model.shown_edges
             for side in sel.sides:
                 walk = sk.walk(sel.joint_point, side)
-                segs, _ = drawing.edge_segments(sk, np.asarray(walk.edges, dtype=int))
+                edges = np.asarray(walk.edges, dtype=int)
+                if len(shown) == len(sk.edge_nodes):
+                    edges = edges[shown[edges]]  # the pruned skeleton's part, as shown
+                segs, _ = drawing.edge_segments(sk, edges)
                 lines = drawing.lines_of(segs)
                 lines += self._partial(sk, sel.joint_point, side)
                 self.side_lines.append(lines)
@@ -219,14 +230,27 @@ class OverlayLayer(_Layer):
         if m.selection is not None:
             sel = m.selection
             for i, lines in enumerate(self.side_lines):
+                if m.preview is not None and not self._is_preview_side(sel.sides[i]):
+                    continue
+                painter.save()
+                if m.preview is not None:  # the fragment's skeleton turns with it (display only)
+                    cx, cy = m.preview.cut.centre
+                    painter.setTransform(preview_transform(float(cx), float(cy), m.preview.angle), True)
                 chosen = i == sel.side_index
+                painter.setPen(cosmetic(HALO, 6.0 if chosen else 4.5))
+                painter.drawLines(lines)
                 painter.setPen(cosmetic(SIDE_COLOURS[i % len(SIDE_COLOURS)], 4.0 if chosen else 2.5))
                 painter.drawLines(lines)
+                painter.restore()
             p = sel.joint_point
             self._draw_joint(painter, p.x, p.y, p.r, QColor(230, 30, 30), sel.side.tangents)
         if m.hover is not None and m.hover.joint_point is not None and m.preview is None:
             p = m.hover.joint_point
             self._draw_joint(painter, p.x, p.y, p.r, HOVER, p.tangents)
+
+    def _is_preview_side(self, side) -> bool:
+        s = self.model.preview.cut.joint.side
+        return side.edge == s.edge and side.towards == s.towards
 
     def _side_colour(self) -> QColor:
         sel = self.model.selection
@@ -259,9 +283,11 @@ class OverlayLayer(_Layer):
             # display only: the old piece is painted over with the background, the joint's disk laid back, and
             # the piece of the picture drawn turned (the applied result is the core's render)
             painter.save()
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)  # a fill under the moving piece
             painter.setPen(Qt.PenStyle.NoPen)
             painter.setBrush(QBrush(self.background))
             painter.drawPath(moving)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
             painter.setClipPath(self._path(cut.disk))
             painter.drawPixmap(QPointF(-0.5, -0.5), self.pixmap)
             painter.restore()
@@ -275,12 +301,10 @@ class OverlayLayer(_Layer):
             )
             painter.drawPixmap(src, self.pixmap, src.translated(0.5, 0.5))
             painter.restore()
+        # the core's preview figure; a one-pixel cosmetic pen is the painter's fast (hairline) path
         painter.setBrush(Qt.BrushStyle.NoBrush)
-        painter.setPen(cosmetic(QColor(255, 255, 255), 3.0))
-        figure_path = self._path(p.figure)
-        painter.drawPath(figure_path)
-        painter.setPen(cosmetic(QColor(230, 30, 30), 1.5))
-        painter.drawPath(figure_path)
+        painter.setPen(cosmetic(QColor(255, 40, 40), 1.0))
+        painter.drawPath(self._path(p.figure))
         draw_handles(painter, np.array([[cx, cy]]), 9.0, cosmetic(QColor(0, 0, 0), 1.5), QBrush(QColor(230, 30, 30)))
 
     def _draw_polygon(self, painter: QPainter) -> None:

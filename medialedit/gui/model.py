@@ -119,7 +119,7 @@ class ViewerModel(QObject):
         super().__init__(parent)
         self.document: EditDocument | None = None
         self.image_rgba: np.ndarray | None = None
-        self.layers: dict[str, bool] = {name: name != "circles" for name in LAYERS}
+        self.layers: dict[str, bool] = {name: name in ("image", "outline", "pruned") for name in LAYERS}
         self.prune_eps: float = DEFAULT_EPS
         self.shown_edges: np.ndarray = np.zeros(0, dtype=bool)
         self.selection: Selection | None = None

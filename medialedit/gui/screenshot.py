@@ -1,0 +1,107 @@
+"""Screenshots of the real editor window for the README: ``python -m medialedit.gui.screenshot [--out docs]``.
+
+Opens the default example, picks the suggested shoulder joint with a mouse click, hovers over the leg (before),
+drags it by 30 degrees with mouse events (during), releases (after). Runs offscreen unless a display is set.
+Writes ``screenshot-before.png``, ``screenshot-drag.png`` and ``screenshot-after.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+JOINT = (268.0, 164.0)  # the horse's shoulder (examples/README.md)
+LIMB = (269.0, 250.0)  # a point on the foreleg
+ANGLE = 30.0
+
+
+def _wait(app, window, timeout: float = 60.0) -> None:
+    t0 = time.perf_counter()
+    while not window.idle and time.perf_counter() - t0 < timeout:
+        app.processEvents()
+        time.sleep(0.005)
+    app.processEvents()
+
+
+def _save(widget, path: Path) -> None:
+    from PySide6.QtCore import QBuffer, QIODevice
+
+    from medialedit.core.atomic import write_atomic
+
+    buf = QBuffer()
+    buf.open(QIODevice.OpenModeFlag.WriteOnly)
+    widget.grab().save(buf, "PNG")
+    data = bytes(buf.data())
+    write_atomic(path, lambda f: f.write(data))
+    print(path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m medialedit.gui.screenshot", description=__doc__)
+    parser.add_argument("--out", default="docs", help="folder of the PNGs (default docs)")
+    parser.add_argument("--image", default=None, help="image to open (default: the bundled example)")
+    args = parser.parse_args(argv)
+    if not os.environ.get("DISPLAY"):
+        os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+    from PySide6.QtCore import QPointF, QSettings, Qt
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QApplication
+
+    from medialedit.gui.app import default_example
+    from medialedit.gui.window import MainWindow
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    settings = QSettings(str(Path(tempfile.mkdtemp()) / "s.ini"), QSettings.Format.IniFormat)
+    window = MainWindow(settings)
+    window.resize(1280, 800)
+    window.show()
+    app.processEvents()
+    window.open_path(args.image or default_example())
+    _wait(app, window)
+    window.canvas.fit()
+    app.processEvents()
+    canvas, vp = window.canvas, window.canvas.viewport()
+
+    def at(x: float, y: float):
+        return canvas.mapFromScene(QPointF(x, y))
+
+    left, none = Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier
+    QTest.mouseMove(vp, at(*JOINT))
+    QTest.mouseClick(vp, left, none, at(*JOINT))
+    QTest.mouseMove(vp, at(*LIMB))
+    app.processEvents()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    _save(window, out / "screenshot-before.png")
+
+    sel = window.model.selection
+    cx, cy = sel.joint_point.x, sel.joint_point.y
+    QTest.mousePress(vp, left, none, at(*LIMB))
+    steps = 12
+    for k in range(1, steps + 1):
+        a = math.radians(ANGLE * k / steps)
+        dx, dy = LIMB[0] - cx, LIMB[1] - cy
+        # screen-counter-clockwise turn in y-down numbers
+        x, y = cx + dx * math.cos(a) + dy * math.sin(a), cy - dx * math.sin(a) + dy * math.cos(a)
+        QTest.mouseMove(vp, at(x, y))
+        app.processEvents()
+        if k == steps // 2:
+            _save(window, out / "screenshot-drag.png")
+    QTest.mouseRelease(vp, left, none, at(x, y))
+    _wait(app, window)
+    QTest.mouseMove(vp, at(x + 40, y))
+    app.processEvents()
+    _save(window, out / "screenshot-after.png")
+    print(window.undo_stack.undoText(), file=sys.stderr)
+    window.close()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
