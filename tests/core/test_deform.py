@@ -1,0 +1,313 @@
+"""The rotation of a fragment at a joint (medialedit.core.deform), checked against analytic rotations.
+
+Oracles: rectangles turned with explicit cos/sin in the screen convention, pixel grids tested by hand-written
+inside-rectangle tests, shapely areas of the analytic pieces, and the skeleton's own samples.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from shapely.geometry import Point, Polygon, box
+
+from medialedit.core.deform import (
+    Cut,
+    Joint,
+    choose_side,
+    cut_fragment,
+    reduce_angle,
+    resolve_joint,
+    rotate_fragment,
+    snap_joint,
+    split_at,
+)
+from medialedit.core.errors import DeformationError, SkeletonError
+from medialedit.core.figure import figure_from_points
+from medialedit.core.skeleton import build_skeleton
+
+
+def t_shape(arm_half: int = 10, arm_end: int = 180, body: tuple[int, int, int, int] = (20, 20, 100, 100)):
+    """A square body with a horizontal rectangular arm on its right side, centred at y = 60."""
+    x0, y0, x1, y1 = body
+    cy = (y0 + y1) // 2
+    pts = [(x0, y0), (x1, y0), (x1, cy - arm_half), (arm_end, cy - arm_half), (arm_end, cy + arm_half),
+           (x1, cy + arm_half), (x1, y1), (x0, y1)]
+    return figure_from_points(pts)
+
+
+@pytest.fixture(scope="module")
+def tee():
+    figure = t_shape()
+    return figure, build_skeleton(figure)
+
+
+def screen_rotate(points: np.ndarray, centre, angle_deg: float) -> np.ndarray:
+    """Independent screen-CCW rotation: +x turns towards -y (up the screen) for a positive angle."""
+    t = math.radians(angle_deg)
+    d = np.asarray(points, float) - centre
+    x = d[:, 0] * math.cos(t) + d[:, 1] * math.sin(t)
+    y = -d[:, 0] * math.sin(t) + d[:, 1] * math.cos(t)
+    return np.column_stack([x, y]) + centre
+
+
+def grid(shape=(220, 260)):
+    """Sample points of a pixel grid, offset from the lattice so that no sample falls on an integer line
+    (the test figures have integer sides, and turned by 90 degrees they stay on them)."""
+    ys, xs = np.mgrid[0 : shape[0], 0 : shape[1]]
+    return xs + 0.3, ys + 0.15
+
+
+def raster(geom, shape=(220, 260)):
+    xs, ys = grid(shape)
+    return shapely.contains_xy(geom, xs, ys)
+
+
+def iou(a: np.ndarray, b: np.ndarray) -> float:
+    return (a & b).sum() / max(1, (a | b).sum())
+
+
+def geom_iou(a, b) -> float:
+    return a.intersection(b).area / a.union(b).area
+
+
+# ------------------------------------------------------------------------------------ snapping and sides
+
+
+def test_snap_inside_an_edge_gives_the_nearest_axis_point(tee):
+    _, sk = tee
+    p = snap_joint(sk, 140.0, 57.0)
+    assert p.node is None and p.edge is not None
+    # the arm's axis is y = 60: the nearest skeleton point to (140, 57) is (140, 60), radius = half-width
+    assert p.x == pytest.approx(140.0, abs=1e-6) and p.y == pytest.approx(60.0, abs=1e-6)
+    assert p.r == pytest.approx(10.0, abs=1e-6)
+
+
+def test_snap_to_a_vertex_within_the_snap_radius(tee):
+    _, sk = tee
+    nodes = np.asarray(sk.nodes)
+    inner = np.flatnonzero(np.asarray(sk.node_radius) > 5)
+    k = inner[0]
+    p = snap_joint(sk, nodes[k, 0] + 2.0, nodes[k, 1] + 1.0, snap=4.0)
+    assert p.node is not None
+    d_all = np.hypot(nodes[:, 0] - (nodes[k, 0] + 2.0), nodes[:, 1] - (nodes[k, 1] + 1.0))
+    assert p.node == int(np.argmin(d_all))
+
+
+def test_snap_far_from_the_skeleton_is_refused(tee):
+    _, sk = tee
+    with pytest.raises(SkeletonError, match="no skeleton near"):
+        snap_joint(sk, 240.0, 200.0)
+    with pytest.raises(SkeletonError):
+        snap_joint(sk, 140.0, 75.0, max_distance=5.0)  # 15 px beside the arm's axis
+    with pytest.raises(DeformationError):
+        snap_joint(sk, float("nan"), 60.0)
+
+
+def test_choose_side_follows_the_target(tee):
+    _, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    tip = choose_side(sk, p, 175.0, 60.0)
+    body = choose_side(sk, p, 40.0, 40.0)
+    assert (tip.edge, tip.towards) != (body.edge, body.towards)
+    assert cut_fragment(sk, Joint(p, tip)).moving.covers(Point(175, 60))
+    assert cut_fragment(sk, Joint(p, body)).moving.covers(Point(40, 40))
+
+
+# ------------------------------------------------------------------------------------------- the cut
+
+
+def test_cut_pieces_tile_the_figure(tee):
+    figure, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    cut = cut_fragment(sk, Joint(p, choose_side(sk, p, 175.0, 60.0)))
+    assert isinstance(cut, Cut)
+    assert cut.moving.intersection(cut.rest).area < 1e-9
+    assert cut.moving.union(cut.rest).symmetric_difference(figure).area < 1e-6
+    assert cut.moving.symmetric_difference(box(140, 50, 180, 70)).area < 1e-6
+    assert cut.radius == pytest.approx(10.0)
+    # the disk polygon lies inside the true circle and is within 0.05 px of it
+    far = np.asarray(cut.disk.exterior.coords)
+    assert np.all(np.hypot(far[:, 0] - 140, far[:, 1] - 60) <= 10.0 + 1e-9)
+    assert Point(140, 60).buffer(10.0 - 0.05, quad_segs=64).within(cut.disk)
+
+
+def test_split_with_tangent_points_at_polygon_vertices():
+    figure = shapely.union(box(0, 0, 100, 40), box(100, 10, 160, 30))
+    moving, rest, _ = split_at(figure, (100, 20), 10, np.array([100.0, 10.0]), np.array([100.0, 30.0]),
+                               np.array([1.0, 0.0]))
+    assert moving.symmetric_difference(box(100, 10, 160, 30)).area < 1e-9
+    assert rest.symmetric_difference(box(0, 0, 100, 40)).area < 1e-9
+    moving, rest, _ = split_at(figure, (100, 20), 10, np.array([100.0, 10.0]), np.array([100.0, 30.0]),
+                               np.array([-1.0, 0.0]))
+    assert moving.symmetric_difference(box(0, 0, 100, 40)).area < 1e-9
+
+
+def test_split_on_a_hole_boundary_keeps_the_peninsula():
+    # a square with a C-shaped hole wrapping a peninsula: both tangent points lie on the hole's ring
+    outer = [(0, 0), (100, 0), (100, 100), (0, 100)]
+    hole = [(20, 20), (80, 20), (80, 80), (20, 80), (20, 60), (60, 60), (60, 40), (20, 40)]
+    figure = shapely.orient_polygons(Polygon(outer, [hole]))
+    assert figure.is_valid
+    # the peninsula is the bar [0, 60] x [40, 60] entering the hole from the left
+    moving, rest, _ = split_at(figure, (40, 50), 10, np.array([40.0, 40.0]), np.array([40.0, 60.0]),
+                               np.array([1.0, 0.0]))
+    assert moving.symmetric_difference(box(40, 40, 60, 60)).area < 1e-9
+    assert rest.union(moving).symmetric_difference(figure).area < 1e-9
+
+
+def test_cut_on_a_loop_is_refused():
+    ring = shapely.orient_polygons(Polygon([(0, 0), (100, 0), (100, 100), (0, 100)],
+                                           [[(20, 20), (80, 20), (80, 80), (20, 80)]]))
+    sk = build_skeleton(ring)
+    p = snap_joint(sk, 50.0, 10.0)
+    side = choose_side(sk, p, 90.0, 10.0)
+    with pytest.raises(DeformationError, match="loop .* hole"):
+        cut_fragment(sk, Joint(p, side))
+    with pytest.raises(DeformationError, match="loop"):
+        rotate_fragment(sk, Joint(p, side), 20.0)
+
+
+# ------------------------------------------------------------------------------------------ rigidity
+
+
+def _rigidity_case(arm_half: int, arm_end: int, joint_x: float, angle: float):
+    figure = t_shape(arm_half=arm_half, arm_end=arm_end)
+    sk = build_skeleton(figure)
+    p = snap_joint(sk, joint_x, 60.0)
+    side = choose_side(sk, p, arm_end - 1.0, 60.0)
+    new = rotate_fragment(sk, Joint(p, side), angle)
+    o = np.array([p.x, p.y])
+    arm_part = np.array([(p.x, 60 - arm_half), (arm_end, 60 - arm_half), (arm_end, 60 + arm_half),
+                         (p.x, 60 + arm_half)], float)
+    turned = Polygon(screen_rotate(arm_part, o, angle))
+    return figure, new, o, float(p.r), turned
+
+
+@settings(max_examples=15)
+@given(
+    arm_half=st.integers(6, 14),
+    arm_len=st.integers(40, 70),
+    joint_frac=st.floats(0.35, 0.65),
+    angle=st.floats(-120.0, 120.0).filter(lambda a: abs(a) > 1.0),
+)
+def test_turned_arm_is_the_analytic_rotation(arm_half, arm_len, joint_frac, angle):
+    arm_end = 100 + arm_len
+    joint_x = 100 + round(joint_frac * arm_len)
+    figure, new, o, r, turned = _rigidity_case(arm_half, arm_end, joint_x, angle)
+    assert new.is_valid
+    assert r == pytest.approx(arm_half, abs=1e-6)
+    # the turned part: points of the new figure beyond the turned cut line, away from the joint
+    xs, ys = grid()
+    t = math.radians(angle)
+    u = (xs - o[0]) * math.cos(t) - (ys - o[1]) * math.sin(t)  # coordinate along the turned arm
+    v = (xs - o[0]) * math.sin(t) + (ys - o[1]) * math.cos(t)
+    analytic = (u >= 0) & (u <= arm_end - o[0]) & (np.abs(v) <= arm_half)
+    rest = figure.difference(box(o[0], 0, 400, 400))
+    # compare away from the joint and outside the unmoved rest (where the two may overlap)
+    away = (np.hypot(xs - o[0], ys - o[1]) > 1.6 * r) & ~raster(rest)
+    got = raster(new) & (u >= 0) & away
+    assert iou(got, analytic & away) >= 0.99
+    # the rest, away from the disk and from both places of the arm, is unchanged pixel for pixel
+    old_arm = (xs >= o[0]) & (np.abs(ys - 60) <= arm_half + 1)
+    near = np.hypot(xs - o[0], ys - o[1]) <= r + 1.0
+    keep = ~near & ~old_arm & ~((u >= -1) & (np.abs(v) <= arm_half + 1))
+    assert np.array_equal(raster(new) & keep, raster(figure) & keep)
+    # area: the rest plus the turned part, minus their overlap, plus the uncovered part of the disk
+    exact_disk = Point(o).buffer(r, quad_segs=256)
+    expected = shapely.union_all([rest, turned, exact_disk]).area
+    overlap = rest.intersection(turned).area
+    assert new.area == pytest.approx(expected, abs=0.02 * 2 * math.pi * r)
+    assert new.area <= figure.area - overlap + exact_disk.area + 1e-6
+
+
+def test_arm_turned_into_the_body_overlaps_as_a_union():
+    figure, new, o, r, turned = _rigidity_case(10, 180, 120.0, 160.0)
+    rest = figure.difference(box(o[0], 0, 400, 400))
+    assert rest.intersection(turned).area > 100  # it really overlaps the body
+    expected = shapely.union_all([rest, turned, Point(o).buffer(r, quad_segs=256)])
+    assert geom_iou(new, expected) >= 0.999
+    assert new.area < figure.area
+
+
+# --------------------------------------------------------------------------------- angles and identities
+
+
+def test_plus_then_minus_gives_the_figure_back(tee):
+    figure, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    once = rotate_fragment(sk, Joint(p, choose_side(sk, p, 175.0, 60.0)), 40.0)
+    sk1 = build_skeleton(once)
+    tip = screen_rotate(np.array([[175.0, 60.0]]), (140.0, 60.0), 40.0)[0]
+    j1 = resolve_joint(sk1, 140.0, 60.0, tip[0], tip[1])
+    back = rotate_fragment(sk1, j1, -40.0)
+    assert back.is_valid
+    assert geom_iou(back, figure) >= 0.995
+
+
+@pytest.mark.parametrize("angle", [360.0, -360.0, 720.0, 1080.0])
+def test_full_turns_give_the_figure_back(tee, angle):
+    figure, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    new = rotate_fragment(sk, Joint(p, choose_side(sk, p, 175.0, 60.0)), angle)
+    assert geom_iou(new, figure) >= 0.9999
+
+
+def test_angles_of_any_size_and_sign(tee):
+    _, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    cut = cut_fragment(sk, Joint(p, choose_side(sk, p, 175.0, 60.0)))
+    for a in (30.0, -45.0, 179.0, 250.0):
+        for k in (-2, 1, 3):
+            assert geom_iou(cut.figure_at(a + 360.0 * k), cut.figure_at(a)) >= 0.99999
+    assert reduce_angle(540.0) == 180.0 and reduce_angle(-180.0) == 180.0 and reduce_angle(360.0) == 0.0
+
+
+@pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])
+def test_non_finite_angles_are_refused(tee, bad):
+    _, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    joint = Joint(p, choose_side(sk, p, 175.0, 60.0))
+    cut = cut_fragment(sk, joint)
+    with pytest.raises(DeformationError, match="angle"):
+        cut.figure_at(bad)
+    with pytest.raises(DeformationError, match="angle"):
+        rotate_fragment(sk, joint, bad)
+
+
+def test_preview_matches_the_full_rotation(tee):
+    figure, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    joint = Joint(p, choose_side(sk, p, 175.0, 60.0))
+    cut = cut_fragment(sk, joint)
+    assert cut.figure_at(0.0).symmetric_difference(figure).area < 0.5  # only the disk's chord notches
+    for a in (25.0, -70.0):
+        assert geom_iou(cut.figure_at(a), rotate_fragment(sk, joint, a)) >= 0.9999
+
+
+def test_joint_with_zero_radius_is_refused(tee):
+    _, sk = tee
+    radii = np.asarray(sk.node_radius)
+    leaf = int(np.flatnonzero(radii == 0)[0])
+    x, y = np.asarray(sk.nodes)[leaf]
+    p = snap_joint(sk, x, y)
+    with pytest.raises(DeformationError, match="radius"):
+        cut_fragment(sk, Joint(p, sk.sides(p)[0]))
+
+
+def test_second_rotation_at_a_laid_back_disk_turns_the_limb(tee):
+    # after one rotation the joint disk's polygon leaves a cluster of skeleton vertices around its centre;
+    # the joint resolved there must still cut the limb off, not a sliver of the body
+    figure, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    once = rotate_fragment(sk, Joint(p, choose_side(sk, p, 175.0, 60.0)), 30.0)
+    sk1 = build_skeleton(once)
+    tip = screen_rotate(np.array([[170.0, 60.0]]), (140.0, 60.0), 30.0)[0]
+    joint = resolve_joint(sk1, 140.0, 60.0, tip[0], tip[1])
+    cut = cut_fragment(sk1, joint)
+    assert cut.moving.covers(Point(tip)) and not cut.moving.intersects(Point(40, 40))
+    assert cut.moving.area == pytest.approx(40 * 20, rel=0.05)
