@@ -202,25 +202,31 @@ MIN_REST_ARC = 45.0
 def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, snap: float = 4.0) -> Joint:
     """The joint and side for a rotation at (x, y) towards (tx, ty): :func:`snap_joint` and
     :func:`choose_side`, except that a vertex whose cut would keep only a sliver of the rest (a spoke vertex
-    inside an earlier joint disk, see :func:`rest_arc_degrees`) gives way to the next vertex within ``snap``
-    px, or to the nearest point inside an edge. Raises :class:`SkeletonError` when (x, y) is too far.
+    inside an earlier joint disk, see :func:`rest_arc_degrees`) or whose circle has zero radius (a corner)
+    gives way to the next vertex within ``snap`` px, or to the nearest point inside an edge.
+    Raises :class:`SkeletonError` when (x, y) is too far from the skeleton.
     """
     first = snap_joint(skeleton, x, y, snap=snap)
     side = choose_side(skeleton, first, tx, ty)
-    if first.node is None or rest_arc_degrees(skeleton, first, side) >= MIN_REST_ARC:
+    if first.node is None or (
+        first.r >= MIN_JOINT_RADIUS and rest_arc_degrees(skeleton, first, side) >= MIN_REST_ARC
+    ):
         return Joint(first, side)
     nodes = np.asarray(skeleton.nodes, dtype=float)
     d = np.hypot(nodes[:, 0] - x, nodes[:, 1] - y)
     order = [int(k) for k in np.argsort(d) if d[k] <= snap and int(k) != first.node]
     candidates = [skeleton.nearest_point(nodes[k, 0], nodes[k, 1], snap=1e-9) for k in order]
     candidates.append(skeleton.nearest_point(x, y, snap=0.0))
+    fallback = Joint(first, side)
     for point in candidates:
         if point.r < MIN_JOINT_RADIUS:
             continue
         s = choose_side(skeleton, point, tx, ty)
         if rest_arc_degrees(skeleton, point, s) >= MIN_REST_ARC:
             return Joint(point, s)
-    return Joint(first, side)
+        if fallback.point.r < MIN_JOINT_RADIUS:
+            fallback = Joint(point, s)  # a real circle at least, even if it keeps little of the rest
+    return fallback
 
 
 @dataclass(frozen=True)
