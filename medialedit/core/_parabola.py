@@ -19,20 +19,39 @@ def local_x(p: np.ndarray, origin: np.ndarray, d: np.ndarray) -> np.ndarray:
     return (p[:, 0] - origin[:, 0]) * d[:, 0] + (p[:, 1] - origin[:, 1]) * d[:, 1]
 
 
-def chord_counts(xa: np.ndarray, xb: np.ndarray, h: np.ndarray, tol: float) -> np.ndarray:
-    """Number of chords for arcs from local xa to xb so that no chord strays more than ``tol`` from the arc."""
-    step = np.sqrt(8.0 * h * tol)
-    return np.maximum(1, np.ceil(np.abs(xb - xa) / step).astype(np.int64))
+def chord_counts(xa: np.ndarray, xb: np.ndarray, h: np.ndarray, tol: float, hull: bool = False) -> np.ndarray:
+    """Number of uniform chords (in local x) for arcs from xa to xb, keeping promises within ``tol``.
+
+    1. No chord strays more than ``tol`` from the arc: steps of at most sqrt(8 h tol).
+    2. Only with ``hull`` (for rebuilding the figure from circles): the convex hull of the circles at a
+       chord's two ends (all circles of the arc pass through the focus) fills the notch that their union
+       leaves at the focus by at most ``tol``. That depth is about D^2 / (8 r) for centres D apart on
+       circles of radius r, so the arc length between samples stays below sqrt(8 r_min tol), r_min the
+       arc's smallest radius; the arc length of a step dx is at most dx * sqrt(1 + u^2), u the largest
+       |x| / h on the arc.
+    """
+    dx = np.abs(xb - xa)
+    m_chord = np.ceil(dx / np.sqrt(8.0 * h * tol))
+    if not hull:
+        return np.maximum(1, m_chord).astype(np.int64)
+    straddles = (xa <= 0) != (xb <= 0)
+    xmin = np.where(straddles, 0.0, np.minimum(np.abs(xa), np.abs(xb)))
+    r_min = (xmin * xmin + h * h) / (2.0 * h)
+    u = np.maximum(np.abs(xa), np.abs(xb)) / h
+    m_hull = np.ceil(dx * np.sqrt(1.0 + u * u) / np.sqrt(8.0 * r_min * tol))
+    return np.maximum(1, np.maximum(m_chord, m_hull)).astype(np.int64)
 
 
 def sample_arcs(
-    p0: np.ndarray, p1: np.ndarray, focus: np.ndarray, s0: np.ndarray, s1: np.ndarray, tol: float
+    p0: np.ndarray, p1: np.ndarray, focus: np.ndarray, s0: np.ndarray, s1: np.ndarray, tol: float,
+    hull: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Sample parabolic arcs from p0 to p1 (both included, given exactly), vectorized.
 
     Parameters
     ----------
-    p0, p1 : (k, 2) arc ends; focus : (k, 2); s0, s1 : (k, 2) the directrix segment; tol : chord deviation.
+    p0, p1 : (k, 2) arc ends; focus : (k, 2); s0, s1 : (k, 2) the directrix segment; tol : chord deviation;
+    hull : also bound the notch filled by the hulls of consecutive circles (see :func:`chord_counts`).
 
     Returns
     -------
@@ -41,7 +60,7 @@ def sample_arcs(
     origin, d, n, h = parabola_frame(focus, s0, s1)
     xa = local_x(p0, origin, d)
     xb = local_x(p1, origin, d)
-    m = chord_counts(xa, xb, h, tol)
+    m = chord_counts(xa, xb, h, tol, hull)
     counts = m + 1
     arc = np.repeat(np.arange(len(m)), counts)
     first = np.cumsum(counts) - counts

@@ -3,8 +3,9 @@
 Along a chord between two consecutive samples (c1, r1), (c2, r2) the union of the circles is the convex hull of
 the two end circles when the radius varies linearly along it, which holds exactly for straight pieces between
 two sides; that hull is built analytically here (its straight sides exactly on the common tangents, its arcs
-inscribed to within ``CHORD_ERROR``). For a parabolic piece the hull of each chord's circles stands for the
-circles in between (their centres lie within 0.05 px of the chord). A straight piece between two point sites
+inscribed to within ``CHORD_ERROR``). A parabolic piece (all its circles pass through its focus) is
+resampled more densely than the skeleton's drawing samples, so that the hull of two consecutive circles fills
+the notch their union leaves at the focus by less than 2 * ``CHORD_ERROR``. A straight piece between two point sites
 (two reflex vertices) has all its circles through both points; their union is the union of the two end
 circles, which are used as they are (a hull would bulge past the two vertices).
 
@@ -17,6 +18,7 @@ import numpy as np
 import shapely
 from skimage.draw import polygon as draw_polygon
 
+from medialedit.core._parabola import sample_arcs
 from medialedit.core.figure import normalize_figure
 
 #: Largest gap between a circle and its polygon (px).
@@ -93,14 +95,36 @@ def circle_pieces(skeleton, edges=None) -> np.ndarray:
     piece = np.searchsorted(skeleton.piece_offsets, chord, side="right") - 1
     ps = skeleton.piece_sites[piece]
     both_points = skeleton.site_is_point[ps[:, 0]] & skeleton.site_is_point[ps[:, 1]]
-    h = chord[~both_points]
+    curved = skeleton.piece_curved[piece]
+    h = chord[~both_points & ~curved]
     polys = [_hull_polygons(pts[h, :2], pts[h, 2], pts[h + 1, :2], pts[h + 1, 2])]
     pp = chord[both_points]
     if len(pp):
         ends = np.unique(np.concatenate([pp, pp + 1]))
         polys.append(_circle_polygons(pts[ends, :2], pts[ends, 2]))
-    # isolated chosen nodes without chords do not occur: every edge has at least one chord
+    arcs = np.unique(piece[curved])
+    if len(arcs):
+        polys.append(_arc_hulls(skeleton, arcs))
     return np.concatenate(polys)
+
+
+def _arc_hulls(skeleton, arcs: np.ndarray) -> np.ndarray:
+    """Hulls of consecutive circles along parabolic pieces, resampled so that each hull fills the notch at
+    the focus by less than 2 * CHORD_ERROR (see :func:`medialedit.core._parabola.chord_counts`)."""
+    pts = skeleton.points
+    starts = skeleton.piece_offsets[arcs]
+    last_of_edge = skeleton.edge_offsets[skeleton.piece_edge[arcs] + 1] - 1
+    stops = np.minimum(skeleton.piece_offsets[arcs + 1], last_of_edge)
+    ps = skeleton.piece_sites[arcs]
+    first_is_point = skeleton.site_is_point[ps[:, 0]]
+    focus = skeleton.sites[np.where(first_is_point, ps[:, 0], ps[:, 1]), 0:2]
+    seg = skeleton.sites[np.where(first_is_point, ps[:, 1], ps[:, 0])]
+    counts, xy = sample_arcs(pts[starts, :2], pts[stops, :2], focus, seg[:, 0:2], seg[:, 2:4],
+                             2 * CHORD_ERROR, hull=True)
+    owner = np.repeat(np.arange(len(arcs)), counts)
+    r = np.hypot(*(xy - focus[owner]).T)
+    k = np.flatnonzero(owner[:-1] == owner[1:])
+    return _hull_polygons(xy[k], r[k], xy[k + 1], r[k + 1])
 
 
 def _edge_mask(edges, E: int) -> np.ndarray:
