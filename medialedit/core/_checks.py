@@ -35,8 +35,10 @@ def check_skeleton(sk) -> None:
     if not np.all(np.isfinite(sk.points)) or np.any(sk.points[:, 2] < 0):
         _fail("a sample is not finite or has a negative radius")
     u, v = sk.edge_nodes[:, 0], sk.edge_nodes[:, 1]
-    if np.any(sk.points[sk.edge_offsets[:-1], :2] != sk.nodes[u]) or np.any(
-        sk.points[sk.edge_offsets[1:] - 1, :2] != sk.nodes[v]
+    first, last = sk.points[sk.edge_offsets[:-1]], sk.points[sk.edge_offsets[1:] - 1]
+    if (
+        np.any(first[:, :2] != sk.nodes[u]) or np.any(last[:, :2] != sk.nodes[v])
+        or np.any(first[:, 2] != sk.node_radius[u]) or np.any(last[:, 2] != sk.node_radius[v])
     ):
         _fail("an edge does not run from its node u to its node v")
     if np.any(np.bincount(sk.edge_nodes.ravel(), minlength=N) != sk.node_degree):

@@ -461,6 +461,9 @@ def build_skeleton(figure) -> Skeleton:
     node_radius = np.zeros(N)
     node_radius[edge_nodes[:, 0]] = points[edge_offsets[:-1], 2]
     node_radius[edge_nodes[:, 1]] = points[edge_offsets[1:] - 1, 2]
+    # one radius per node, the same in every edge that ends there
+    points[edge_offsets[:-1], 2] = node_radius[edge_nodes[:, 0]]
+    points[edge_offsets[1:] - 1, 2] = node_radius[edge_nodes[:, 1]]
     node_degree = np.bincount(edge_nodes.ravel(), minlength=N)
     t2 = time.perf_counter()
     arrays = dict(
