@@ -10,8 +10,15 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QKeyEvent, QMouseEvent, QPainter, QWheelEvent
-from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsPixmapItem, QGraphicsScene, QGraphicsView
+from PySide6.QtGui import QBrush, QColor, QKeyEvent, QMouseEvent, QPainter, QPen, QWheelEvent
+from PySide6.QtWidgets import (
+    QGraphicsItem,
+    QGraphicsPathItem,
+    QGraphicsPixmapItem,
+    QGraphicsRectItem,
+    QGraphicsScene,
+    QGraphicsView,
+)
 
 from medialedit.core.errors import MedialEditError
 from medialedit.gui import drawing
@@ -22,6 +29,7 @@ PICK_PIXELS = 10.0  # how near (screen pixels) the skeleton a click picks a join
 DRAG_PIXELS = 4.0  # how far (screen pixels) the mouse must move with the button down to start a drag
 ZOOM_STEP = 1.25
 MIN_SCALE, MAX_SCALE = 0.02, 200.0
+BLANK_SIZE = (512, 512)  # the sheet shown before anything is open (the core sizes a drawn figure's canvas)
 
 
 class Canvas(QGraphicsView):
@@ -30,7 +38,8 @@ class Canvas(QGraphicsView):
     cursor_moved = Signal(float, float)  # image coordinates under the cursor
     rotation_requested = Signal(object)  # a core Rotation, at the end of a drag
     polygon_closed = Signal(object)  # (N, 2) vertices of a drawn polygon
-    failed = Signal(str)  # a one-line message for the user
+    failed = Signal(str)  # a one-line message for the user (a message box)
+    notice = Signal(str)  # a passing remark (the status bar)
 
     def __init__(self, model: ViewerModel, parent=None) -> None:
         super().__init__(parent)
@@ -47,6 +56,12 @@ class Canvas(QGraphicsView):
         self.setAcceptDrops(False)
         self.viewport().setAcceptDrops(False)
 
+        # a blank sheet to draw on when there is no image
+        self.paper_item = QGraphicsRectItem(QRectF(-0.5, -0.5, *BLANK_SIZE))
+        self.paper_item.setBrush(QBrush(QColor(255, 255, 255)))
+        self.paper_item.setPen(QPen(Qt.PenStyle.NoPen))
+        self.paper_item.setZValue(-1)
+        self.scene().addItem(self.paper_item)
         self.image_item = QGraphicsPixmapItem()
         self.image_item.setOffset(-0.5, -0.5)  # pixel centres at integers
         self.image_item.setTransformationMode(Qt.TransformationMode.FastTransformation)
@@ -79,13 +94,17 @@ class Canvas(QGraphicsView):
         for signal in (model.hover_changed, model.preview_changed, model.draw_changed, model.mode_changed):
             signal.connect(self.overlay.update)
         self._on_layers()
+        self._on_document()
 
     # ------------------------------------------------------------- model to view
     def _on_document(self) -> None:
         doc = self.model.document
+        self.paper_item.setVisible(doc is None or doc.source is None)
         if doc is None:
             self.outline_item.setPath(drawing.geometry_path(None))
+            self.scene().setSceneRect(QRectF(-0.5, -0.5, *BLANK_SIZE).adjusted(-64, -64, 64, 64))
             return
+        self.paper_item.setRect(QRectF(-0.5, -0.5, *(int(v) for v in doc.size)))
         w, h = (int(v) for v in doc.size)
         rect = QRectF(-0.5, -0.5, w, h)
         x0, y0, x1, y1 = doc.figure.bounds
@@ -142,11 +161,9 @@ class Canvas(QGraphicsView):
         self._pan_by(moved * -1.0)
 
     def fit(self) -> None:
-        """Fit the image (or the figure) to the window."""
+        """Fit the image (or the blank sheet) to the window."""
         doc = self.model.document
-        if doc is None:
-            return
-        w, h = (int(v) for v in doc.size)
+        w, h = BLANK_SIZE if doc is None else (int(v) for v in doc.size)
         self.fitInView(QRectF(-0.5, -0.5, w, h).adjusted(-4, -4, 4, 4), Qt.AspectRatioMode.KeepAspectRatio)
 
     def wheelEvent(self, event: QWheelEvent) -> None:
@@ -202,18 +219,25 @@ class Canvas(QGraphicsView):
             return
         if self._pressed is not None and not self._dragging:
             d = pos - self._pressed[1]
-            if np.hypot(d.x(), d.y()) >= DRAG_PIXELS and m.selection is not None:
+            if np.hypot(d.x(), d.y()) >= DRAG_PIXELS:
                 start = self._pressed[0]
+                self._pressed = None
+                if m.selection is None:
+                    self.failed.emit("no joint selected: click near the skeleton to pick one, then drag the figure")
+                    return
                 try:
                     m.begin_drag(start.x(), start.y())
                 except MedialEditError as err:
-                    self._pressed = None
                     self.failed.emit(str(err))
                     return
+                self._pressed = (start, pos)
                 self._dragging = True
         if self._dragging:
             snap = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
-            m.drag_to(x, y, snap=snap)
+            try:
+                m.drag_to(x, y, snap=snap)
+            except Exception:  # noqa: BLE001 - a frame the core cannot make: keep showing the last one
+                pass
         elif self._pressed is None:
             try:
                 m.hover_at(x, y, self.tolerance())
@@ -232,15 +256,24 @@ class Canvas(QGraphicsView):
         if self._dragging:
             self._dragging = False
             snap = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
-            self.model.drag_to(x, y, snap=snap)
+            try:
+                self.model.drag_to(x, y, snap=snap)
+            except Exception:  # noqa: BLE001 - release at the last angle the core could make
+                pass
             rotation = self.model.finish_drag()
             if rotation is not None:
                 self.rotation_requested.emit(rotation)
             return
         try:
-            self.model.click_at(pressed[0].x(), pressed[0].y(), self.tolerance())
+            selection = self.model.click_at(pressed[0].x(), pressed[0].y(), self.tolerance())
         except MedialEditError as err:
             self.failed.emit(str(err))
+            return
+        if selection is None:
+            self.notice.emit("nothing under the cursor: click on the figure, near its skeleton, to pick a joint")
+        else:
+            p = selection.joint_point
+            self.notice.emit(f"joint at ({p.x:.1f}, {p.y:.1f}), radius {p.r:.1f}: drag the figure to bend it")
 
     def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:
         if self.model.mode is Mode.DRAW and event.button() == Qt.MouseButton.LeftButton:

@@ -80,6 +80,7 @@ class Preview:
     start: tuple[float, float]
     angle: float
     figure: object
+    target: tuple[float, float] | None = None  # the (tx, ty) given to the core (default: ``start``)
 
 
 def mouse_angle(centre: tuple[float, float], point: tuple[float, float]) -> float:
@@ -253,7 +254,7 @@ class ViewerModel(QObject):
         if skeleton.nearest_point(x, y).distance <= tolerance or (inside and self.selection is None):
             self.select(x, y)
         elif self.selection is not None and inside:
-            side = choose_side(skeleton, self.selection.joint_point, x, y)
+            side, _target = self.side_at(x, y)
             self.set_side(_side_index(self.selection.sides, side))
         else:
             self.clear_selection()
@@ -262,8 +263,9 @@ class ViewerModel(QObject):
     def select(self, x: float, y: float) -> Selection:
         """Select the joint the core snaps (x, y) to, as the document will when applying a rotation there.
 
-        The side first chosen is the one leading to the smallest fragment (fewest skeleton edges), usually the
-        limb's tip. Raises :class:`~medialedit.core.errors.SkeletonError` when (x, y) is far from the skeleton.
+        The side first chosen is the one leading to the smallest fragment (fewest skeleton edges) among the sides
+        that pruning shows, usually the limb's tip. Raises :class:`~medialedit.core.errors.SkeletonError` when
+        (x, y) is far from the skeleton.
         """
         document = self._require_document()
         skeleton = document.skeleton
@@ -271,9 +273,10 @@ class ViewerModel(QObject):
         sides = tuple(skeleton.sides(joint_point))
         if not sides:
             raise DeformationError("nothing to turn at this point of the skeleton")
-        sizes = [len(skeleton.walk(joint_point, s).edges) for s in sides]
-        self.selection = Selection((float(x), float(y)), joint_point, sides, int(np.argmin(sizes)))
+        # the first side offered: the smallest fragment among those pruning shows (the limb's tip, not a spur)
         self._cuts.clear()
+        sizes = [len(skeleton.walk(joint_point, s).edges) + (0 if self._is_shown(s) else 10**9) for s in sides]
+        self.selection = Selection((float(x), float(y)), joint_point, sides, int(np.argmin(sizes)))
         self.selection_changed.emit()
         return self.selection
 
@@ -313,18 +316,51 @@ class ViewerModel(QObject):
         except MedialEditError:
             return None
 
-    def _cut_towards(self, x: float, y: float) -> Cut | None:
-        """The fragment that pressing at (x, y) would turn around the selected joint (cached per side)."""
-        assert self.selection is not None and self.document is not None
-        side = choose_side(self.document.skeleton, self.selection.joint_point, x, y)
-        key = (side.edge, side.towards)
+    def side_at(self, x: float, y: float) -> tuple[Side, tuple[float, float]]:
+        """The side of the selected joint that pressing at (x, y) turns, and the (tx, ty) to give the core for it.
+
+        The core's ``choose_side`` decides. When it names a side that pruning hides (a spur towards a corner of
+        the outline, a sliver to turn), the shown side whose moving part (made by the core) holds (x, y) is
+        taken instead, else the selected side: the user sees and drags the pruned skeleton.
+        """
+        document = self._require_document()
+        sel = self.selection
+        if sel is None:
+            raise DeformationError("no joint selected: click near the skeleton first")
+        side = choose_side(document.skeleton, sel.joint_point, x, y)
+        shown = [s for s in sel.sides if self._is_shown(s)]
+        if self._is_shown(side) or not shown:
+            return side, (float(x), float(y))
+        here = _point(x, y)
+        for s in shown:
+            cut = self._cut_of(s)
+            if cut is not None and cut.moving.covers(here):
+                return s, self.side_target(s)
+        fallback = sel.side if self._is_shown(sel.side) else shown[0]
+        return fallback, self.side_target(fallback)
+
+    def _is_shown(self, side: Side) -> bool:
+        shown = self.shown_edges
+        n_edges = len(self._require_document().skeleton.edge_nodes)
+        return len(shown) != n_edges or bool(shown[int(side.edge)])
+
+    def _cut_of(self, side: Side, target: tuple[float, float] | None = None) -> Cut | None:
+        """The core's cut of the selected joint on ``side`` (cached per side; ``None`` when refused)."""
+        key = (int(side.edge), int(side.towards))
         if key not in self._cuts:
+            assert self.selection is not None and self.document is not None
             cx, cy = self.selection.click
+            tx, ty = target if target is not None else self.side_target(side)
             try:
-                self._cuts[key] = self.document.begin_preview(cx, cy, x, y)
+                self._cuts[key] = self.document.begin_preview(cx, cy, tx, ty)
             except MedialEditError:
                 self._cuts[key] = None
         return self._cuts[key]
+
+    def _cut_towards(self, x: float, y: float) -> Cut | None:
+        """The fragment that pressing at (x, y) would turn around the selected joint."""
+        side, target = self.side_at(x, y)
+        return self._cut_of(side, target)
 
     # --------------------------------------------------------------------- drag
     def begin_drag(self, x: float, y: float) -> Preview:
@@ -336,8 +372,9 @@ class ViewerModel(QObject):
         if self.selection is None:
             raise DeformationError("no joint selected: click near the skeleton first")
         cx, cy = self.selection.click
-        cut = document.begin_preview(cx, cy, x, y)
-        self.preview = Preview(cut, (float(x), float(y)), 0.0, cut.figure_at(0.0))
+        _side, target = self.side_at(x, y)
+        cut = document.begin_preview(cx, cy, *target)
+        self.preview = Preview(cut, (float(x), float(y)), 0.0, cut.figure_at(0.0), target)
         self.preview_changed.emit()
         return self.preview
 
@@ -353,7 +390,7 @@ class ViewerModel(QObject):
         if snap:
             angle = wrap_angle(snap_angle(angle))
         if angle != p.angle:
-            self.preview = Preview(p.cut, p.start, angle, p.cut.figure_at(angle))
+            self.preview = Preview(p.cut, p.start, angle, p.cut.figure_at(angle), p.target)
             self.preview_changed.emit()
         return angle
 
@@ -367,7 +404,8 @@ class ViewerModel(QObject):
         if p.angle == 0.0:
             return None
         x, y = self.selection.click if self.selection is not None else p.cut.centre
-        return Rotation(x=float(x), y=float(y), tx=p.start[0], ty=p.start[1], angle=p.angle)
+        tx, ty = p.target if p.target is not None else p.start
+        return Rotation(x=float(x), y=float(y), tx=tx, ty=ty, angle=p.angle)
 
     def cancel_drag(self) -> None:
         """Escape during a drag: drop the preview, change nothing."""

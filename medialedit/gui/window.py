@@ -142,6 +142,7 @@ class MainWindow(QMainWindow):
         self.canvas.rotation_requested.connect(self.apply_rotation)
         self.canvas.polygon_closed.connect(self.draw_polygon)
         self.canvas.failed.connect(self.show_error)
+        self.canvas.notice.connect(self._notice)
         self.panel.apply_angle_requested.connect(self.apply_angle)
         self.panel.binarize_requested.connect(self.binarize)
         self.jobs.busy_changed.connect(self._on_busy)
@@ -305,6 +306,9 @@ class MainWindow(QMainWindow):
         elif self.statusBar().currentMessage() == "Working...":
             self.statusBar().clearMessage()
         self._update_actions()
+
+    def _notice(self, text: str) -> None:
+        self.statusBar().showMessage(text, 6000)
 
     def _on_clean(self, clean: bool) -> None:
         self.setWindowModified(not clean)

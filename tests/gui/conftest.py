@@ -75,3 +75,36 @@ def scene_point(canvas, p: QPoint) -> tuple[float, float]:
 
 def left() -> Qt.MouseButton:
     return Qt.MouseButton.LeftButton
+
+
+STEM_COLOUR = (230, 200, 40)  # the T's stem (strongly unlike the background)
+BAR_COLOUR = (60, 70, 110)  # the T's bar (a little unlike it)
+BACKGROUND = (20, 30, 60)
+
+
+@pytest.fixture
+def colour_png(tmp_path):
+    """The T in colour on a dark blue background: a yellow stem with a gradient, a bar close to the background."""
+    mask = t_mask()
+    rgb = np.zeros((*mask.shape, 3), dtype=np.uint8)
+    rgb[:] = BACKGROUND
+    rgb[100:121, 30:231] = BAR_COLOUR
+    stem = np.zeros_like(mask)
+    stem[40:100, 160:181] = True
+    shade = np.linspace(0, 25, 60).astype(np.uint8)[:, None]
+    for c, v in enumerate(STEM_COLOUR):
+        rgb[40:100, 160:181, c] = np.clip(v - shade, 0, 255)
+    path = tmp_path / "tee-colour.png"
+    Image.fromarray(rgb, mode="RGB").save(path)
+    return str(path)
+
+
+@pytest.fixture
+def ring_png(tmp_path):
+    """An annulus (outer radius 50, inner 25, centre (60, 60)) on 120 x 120: its skeleton is a loop."""
+    yy, xx = np.mgrid[0:120, 0:120]
+    r = np.hypot(xx - 60, yy - 60)
+    mask = (r <= 50) & (r >= 25)
+    path = tmp_path / "ring.png"
+    Image.fromarray(np.where(mask, 0, 255).astype(np.uint8), mode="L").save(path)
+    return str(path)

@@ -239,3 +239,37 @@ def test_draw_polygon_points_and_mode():
     m.draw_add(1, 1)
     m.set_mode(Mode.ROTATE)  # leaving draw mode discards a half-drawn polygon
     assert m.draw_points == []
+
+
+def test_a_spur_named_by_the_core_gives_way_to_a_shown_side():
+    """Pressing near the outline at a joint can make the core's choose_side name a pruned-away spur (a sliver);
+    the model turns a side that the pruned skeleton shows instead."""
+    ring = shapely.orient_polygons(
+        shapely.Point(60, 60).buffer(50, 64).difference(shapely.Point(60, 60).buffer(25, 64))
+    )
+    from medialedit.core.figure import normalize_figure
+
+    ring = normalize_figure(ring)
+    sk = build_skeleton(ring)
+    m = ViewerModel()
+    m.set_document(EditDocument(ring, sk, size=(120, 120)))
+    shown = prune(sk, m.prune_eps)
+    for node in np.flatnonzero(np.asarray(sk.node_degree) >= 3):
+        x, y = sk.nodes[node]
+        sel = m.select(float(x), float(y))
+        if sel.joint_point.node is None:
+            continue
+        spurs = [s for s in sel.sides if not shown[s.edge]]
+        if not spurs:
+            continue
+        tip = sk.nodes[spurs[0].towards]  # the corner end of the spur: choose_side names the spur there
+        named = choose_side(sk, sel.joint_point, *tip)
+        assert not shown[named.edge]
+        side, target = m.side_at(*tip)
+        assert shown[side.edge]
+        back = choose_side(sk, sel.joint_point, *target)
+        assert (back.edge, back.towards) == (side.edge, side.towards)
+        with pytest.raises(DeformationError):  # the shown sides run round the hole: refused, not a sliver
+            m.begin_drag(*tip)
+        return
+    pytest.fail("no vertex with a pruned spur on the ring")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -99,7 +100,8 @@ def test_open_pick_drag_rotate_undo_redo(qtbot, window, t_png, messages):
     oracle.apply(rotation)
     assert same_figure(doc.figure, oracle.figure)
     assert not same_figure(doc.figure, initial)
-    assert window.undo_stack.undoText() == f"Rotate {got.angle:.1f} deg at (170, 70)"
+    entry = re.fullmatch(r"Rotate (-?\d+(?:\.\d)?) deg at \(170, 70\)", window.undo_stack.undoText())
+    assert entry and float(entry.group(1)) == pytest.approx(got.angle, abs=0.05)
     # undo and redo, through the shortcuts
     qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
     wait_idle(qtbot, window)

@@ -1,0 +1,147 @@
+"""More of the real window: binarization of colour images, the texture moving in the drag preview, refusals
+(a joint on a loop, a drag without a joint), panning with space, and ``run_editor``."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+from PySide6.QtCore import QPoint, QSettings, Qt, QTimer
+from PySide6.QtWidgets import QApplication
+
+from medialedit.core.document import EditDocument
+from medialedit.core.geometry import rotate_points
+from medialedit.core.image import MaskOptions
+from tests.gui.conftest import BACKGROUND, STEM_COLOUR, left, view_point, wait_idle
+from tests.gui.test_window import JOINT, TIP, drag, open_and_wait, same_figure
+
+
+def rebuild(qtbot, window, threshold, invert):
+    panel = window.panel
+    panel.auto_threshold.setChecked(threshold is None)
+    if threshold is not None:
+        panel.threshold.setValue(threshold)
+    panel.invert.setChecked(invert)
+    qtbot.mouseClick(panel.binarize_button, left())
+    wait_idle(qtbot, window)
+    return window.model.document
+
+
+def test_binarization_options_rebuild_the_figure_as_the_core_does(qtbot, window, colour_png, messages):
+    first = open_and_wait(qtbot, window, colour_png)
+    assert window.panel.mask_box.isEnabled()
+    loose = rebuild(qtbot, window, 0.05, False)  # stem and bar
+    tight = rebuild(qtbot, window, 0.3, False)  # the stem only
+    for doc, t in ((loose, 0.05), (tight, 0.3)):
+        assert doc.mask_options == MaskOptions(threshold=t, invert=False)
+        assert same_figure(doc.figure, EditDocument.from_image(colour_png, MaskOptions(threshold=t)).figure)
+    assert tight.figure.area < 0.5 * loose.figure.area
+    inverted = rebuild(qtbot, window, 0.3, True)
+    oracle = EditDocument.from_image(colour_png, MaskOptions(threshold=0.3, invert=True))
+    assert same_figure(inverted.figure, oracle.figure) and inverted.figure.area > tight.figure.area
+    assert messages == []
+    # each rebuild is an undo entry; undo goes back through them to the first document
+    for expected in (tight, loose, first):
+        window.act_undo.trigger()
+        wait_idle(qtbot, window)
+        assert window.model.document is expected
+
+
+def test_colour_texture_moves_in_the_drag_preview(qtbot, window, colour_png):
+    open_and_wait(qtbot, window, colour_png)
+    rebuild(qtbot, window, 0.05, False)
+    canvas = window.canvas
+    qtbot.mouseClick(canvas.viewport(), left(), pos=view_point(canvas, *JOINT))
+    start, end = view_point(canvas, *TIP), view_point(canvas, 215.0, 70.0)
+    drag(qtbot, canvas, start, end, finish=False)
+    preview = window.model.preview
+    assert preview is not None and -100 < preview.angle < -60
+    probe = np.array([[164.0, 52.0]])  # inside the stem near its tip, off its skeleton line, before the turn
+    turned = rotate_points(probe, preview.cut.centre, preview.angle)[0]
+    assert not preview.cut.moving.buffer(2).contains(shapely.Point(*turned))  # it has left the old place
+    shot = canvas.viewport().grab().toImage()
+
+    def colour_at(x, y):
+        c = shot.pixelColor(view_point(canvas, x, y))
+        return np.array([c.red(), c.green(), c.blue()])
+
+    assert np.abs(colour_at(*turned) - STEM_COLOUR).max() < 40  # the stem's texture is drawn turned
+    assert np.abs(colour_at(*probe[0]) - BACKGROUND).max() < 40  # its old place shows the background
+    qtbot.keyClick(canvas, Qt.Key.Key_Escape)
+    qtbot.mouseRelease(canvas.viewport(), left(), pos=end)
+    wait_idle(qtbot, window)
+    assert window.model.document.operations == ()
+
+
+def test_joint_on_a_loop_and_drag_without_joint_are_refused(qtbot, window, ring_png, messages):
+    doc = open_and_wait(qtbot, window, ring_png)
+    canvas = window.canvas
+    vp = canvas.viewport()
+    before = doc.figure
+    drag(qtbot, canvas, view_point(canvas, 60, 15), view_point(canvas, 90, 20))  # nothing selected yet
+    assert len(messages) == 1 and "no joint selected" in messages[0][1]
+    qtbot.mouseClick(vp, left(), pos=view_point(canvas, 60, 22.5))
+    assert window.model.selection is not None
+    drag(qtbot, canvas, view_point(canvas, 60, 14), view_point(canvas, 90, 20))
+    wait_idle(qtbot, window)
+    assert len(messages) == 2 and "loop" in messages[1][1]
+    assert doc.operations == () and same_figure(doc.figure, before)
+    # a click on nothing clears the selection and says so in the status bar
+    qtbot.mouseClick(vp, left(), pos=view_point(canvas, 2, 2))
+    assert window.model.selection is None and "nothing under the cursor" in window.statusBar().currentMessage()
+    assert len(messages) == 2
+
+
+def test_space_and_drag_pans_without_editing(qtbot, window, t_png):
+    doc = open_and_wait(qtbot, window, t_png)
+    canvas = window.canvas
+    canvas.zoom(3.0)
+    vp = canvas.viewport()
+    h, v = canvas.horizontalScrollBar().value(), canvas.verticalScrollBar().value()
+    qtbot.keyPress(canvas, Qt.Key.Key_Space)
+    p = view_point(canvas, *JOINT)
+    qtbot.mousePress(vp, left(), pos=p)
+    qtbot.mouseMove(vp, p + QPoint(60, 30))
+    qtbot.mouseRelease(vp, left(), pos=p + QPoint(60, 30))
+    qtbot.keyRelease(canvas, Qt.Key.Key_Space)
+    assert (canvas.horizontalScrollBar().value(), canvas.verticalScrollBar().value()) == (h - 60, v - 30)
+    assert window.model.selection is None and window.model.preview is None and doc.operations == ()
+
+
+def test_run_editor_opens_the_default_example(qtbot, tmp_path, monkeypatch):
+    from medialedit.gui import app as app_module
+    from medialedit.gui.window import MainWindow
+
+    for fmt in (QSettings.Format.NativeFormat, QSettings.Format.IniFormat):
+        QSettings.setPath(fmt, QSettings.Scope.UserScope, str(tmp_path))
+    seen = {}
+
+    def poll():
+        windows = [w for w in QApplication.topLevelWidgets() if isinstance(w, MainWindow) and w.isVisible()]
+        if windows and windows[0].idle and windows[0].model.document is not None:
+            seen["path"] = windows[0].current_path
+            seen["title"] = windows[0].windowTitle()
+            windows[0].close()
+            QApplication.instance().quit()
+        else:
+            QTimer.singleShot(20, poll)
+
+    QTimer.singleShot(0, poll)
+    assert app_module.run_editor(None) == 0
+    assert seen["path"] == app_module.default_example()
+    assert "horse" in seen["title"]
+
+
+@pytest.mark.parametrize("missing_example", [True])
+def test_default_example_falls_back_to_skimage(tmp_path, monkeypatch, missing_example):
+    from PIL import Image
+    from skimage import data
+
+    from medialedit.gui import app as app_module
+
+    monkeypatch.setattr(app_module, "REPO_EXAMPLES", tmp_path / "nowhere")
+    monkeypatch.setattr(app_module.tempfile, "gettempdir", lambda: str(tmp_path))
+    path = app_module.default_example()
+    pixels = np.asarray(Image.open(path))
+    assert pixels.shape == data.horse().shape
+    assert np.array_equal(pixels == 0, ~data.horse())  # the horse black on white
