@@ -214,6 +214,10 @@ def test_suggested_rotation_works_and_moves_the_limb(name, rot):
 
     nx, ny = screen_rotate(tx, ty, point.x, point.y, angle)
     assert after.contains(Point(nx, ny))
+    # and stays on the canvas: nothing of the bent figure is cut off by the image edge
+    width, height = doc.size
+    minx, miny, maxx, maxy = after.bounds
+    assert minx >= -0.5 and miny >= -0.5 and maxx <= width - 0.5 and maxy <= height - 0.5
 
 
 # -------------------------------------------------------------------------------------------- the scripts
