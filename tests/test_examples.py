@@ -281,3 +281,22 @@ def test_replay_session_script_matches_editing_in_process(tmp_path):
     direct = tmp_path / "direct.png"
     render.export_png(doc, str(direct))
     assert np.array_equal(np.asarray(Image.open(direct).convert("L")), replayed)
+
+
+def test_bend_limb_script_moves_the_colour_texture_with_the_limb(tmp_path):
+    pytest.importorskip("medialedit.core.document")
+    out = tmp_path / "lizard.png"
+    done = _run("bend_limb.py", str(EXAMPLES / "lizard.png"), "-o", str(out), cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    src = pixels("lizard.png").astype(float)
+    bent = np.asarray(Image.open(out).convert("RGB")).astype(float)
+    assert bent.shape == src.shape
+    assert (bent[0, 0] == src[0, 0]).all()  # the plain background stays plain
+    x, y, tx, ty, angle = suggestions()["lizard.png"][0]
+    nx, ny = screen_rotate(tx, ty, x, y, angle)
+    yy, xx = np.mgrid[0:src.shape[0], 0:src.shape[1]]
+    before = src[np.hypot(xx - tx, yy - ty) <= 4].mean(axis=0)
+    after = bent[np.hypot(xx - nx, yy - ny) <= 4].mean(axis=0)
+    # the leg's own green came along (not the sand colour, not a flat fill)
+    assert np.abs(after - before).max() < 30
+    assert np.abs(after - src[0, 0]).max() > 60
