@@ -236,10 +236,14 @@ class OverlayLayer(_Layer):
                 if m.preview is not None:  # the fragment's skeleton turns with it (display only)
                     cx, cy = m.preview.cut.centre
                     painter.setTransform(preview_transform(float(cx), float(cy), m.preview.angle), True)
-                chosen = i == sel.side_index
-                painter.setPen(cosmetic(HALO, 6.0 if chosen else 4.5))
-                painter.drawLines(lines)
-                painter.setPen(cosmetic(SIDE_COLOURS[i % len(SIDE_COLOURS)], 4.0 if chosen else 2.5))
+                colour = QColor(SIDE_COLOURS[i % len(SIDE_COLOURS)])
+                if i == sel.side_index:  # the side that turns: bold
+                    painter.setPen(cosmetic(HALO, 6.0))
+                    painter.drawLines(lines)
+                    painter.setPen(cosmetic(colour, 4.0))
+                else:  # the others: thin, over the radius colours
+                    colour.setAlpha(210)
+                    painter.setPen(cosmetic(colour, 1.5, Qt.PenStyle.DashLine))
                 painter.drawLines(lines)
                 painter.restore()
             p = sel.joint_point

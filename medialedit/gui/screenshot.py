@@ -45,7 +45,18 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m medialedit.gui.screenshot", description=__doc__)
     parser.add_argument("--out", default="docs", help="folder of the PNGs (default docs)")
     parser.add_argument("--image", default=None, help="image to open (default: the bundled example)")
+    parser.add_argument(
+        "--rotate",
+        default=None,
+        metavar="X,Y,TX,TY,DEG",
+        help="the bend: joint (X, Y), a point (TX, TY) on the limb, angle (default: the horse's foreleg, 30 deg)",
+    )
+    parser.add_argument("--prefix", default="screenshot", help="file name prefix (default screenshot)")
     args = parser.parse_args(argv)
+    joint, limb, angle = JOINT, LIMB, ANGLE
+    if args.rotate:
+        x, y, tx, ty, angle = (float(v) for v in args.rotate.split(","))
+        joint, limb = (x, y), (tx, ty)
     if not os.environ.get("DISPLAY"):
         os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
@@ -72,32 +83,32 @@ def main(argv: list[str] | None = None) -> int:
         return canvas.mapFromScene(QPointF(x, y))
 
     left, none = Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier
-    QTest.mouseMove(vp, at(*JOINT))
-    QTest.mouseClick(vp, left, none, at(*JOINT))
-    QTest.mouseMove(vp, at(*LIMB))
+    QTest.mouseMove(vp, at(*joint))
+    QTest.mouseClick(vp, left, none, at(*joint))
+    QTest.mouseMove(vp, at(*limb))
     app.processEvents()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    _save(window, out / "screenshot-before.png")
+    _save(window, out / f"{args.prefix}-before.png")
 
     sel = window.model.selection
     cx, cy = sel.joint_point.x, sel.joint_point.y
-    QTest.mousePress(vp, left, none, at(*LIMB))
+    QTest.mousePress(vp, left, none, at(*limb))
     steps = 12
     for k in range(1, steps + 1):
-        a = math.radians(ANGLE * k / steps)
-        dx, dy = LIMB[0] - cx, LIMB[1] - cy
+        a = math.radians(angle * k / steps)
+        dx, dy = limb[0] - cx, limb[1] - cy
         # screen-counter-clockwise turn in y-down numbers
         x, y = cx + dx * math.cos(a) + dy * math.sin(a), cy - dx * math.sin(a) + dy * math.cos(a)
         QTest.mouseMove(vp, at(x, y))
         app.processEvents()
         if k == steps // 2:
-            _save(window, out / "screenshot-drag.png")
+            _save(window, out / f"{args.prefix}-drag.png")
     QTest.mouseRelease(vp, left, none, at(x, y))
     _wait(app, window)
     QTest.mouseMove(vp, at(x + 40, y))
     app.processEvents()
-    _save(window, out / "screenshot-after.png")
+    _save(window, out / f"{args.prefix}-after.png")
     print(window.undo_stack.undoText(), file=sys.stderr)
     window.close()
     return 0
