@@ -31,14 +31,15 @@ def horizontal_portals(padded: np.ndarray) -> np.ndarray:
     return idx + idx // (wp - 1)
 
 
-def walk_corridor(pix: bytes, wp: int, b: int, w: int, seen: set[int]) -> tuple[list[int], list[int]]:
-    """The portals of the corridor through portal (b, w), in walking order, starting with (b, w).
+def walk_corridor(pix: bytes, wp: int, b: int, w: int, seen: set[int], bs: list[int], ws: list[int]) -> None:
+    """Append to ``bs`` and ``ws`` the black and white ends of the portals of the corridor through portal
+    (b, w), in walking order, starting with (b, w).
 
     ``pix`` is the padded mask as bytes (1 = black), ``wp`` its row length. The left ends of the horizontal
-    portals met are added to ``seen``. Returns the black ends and the white ends, one entry per portal.
+    portals met are added to ``seen``.
     """
-    bs = [b]
-    ws = [w]
+    bs.append(b)
+    ws.append(w)
     b0, w0 = b, w
     down_right = wp + 1
     down_left = wp - 1
@@ -74,13 +75,14 @@ def walk_corridor(pix: bytes, wp: int, b: int, w: int, seen: set[int]) -> tuple[
         else:
             w = t
         if b == b0 and w == w0:
-            return bs, ws
+            return
         bs.append(b)
         ws.append(w)
 
 
 def shortest_closed_path(
-    bx: list[int], by: list[int], wx: list[int], wy: list[int], start_black: bool
+    bx: list[int], by: list[int], wx: list[int], wy: list[int], start_black: bool, start: int = 0,
+    stop: int | None = None,
 ) -> list[tuple[int, int]]:
     """The shortest closed path through a closed chain of portals (the funnel / string-pulling algorithm).
 
@@ -88,12 +90,13 @@ def shortest_closed_path(
     (wx[i], wy[i]) on the right. The path starts and ends at the extreme point of the corridor, the black end
     of portal 0 when ``start_black`` (an outer ring) or its white end otherwise (a hole); that point is a
     vertex of the minimal-perimeter polygon. Returns the path's vertices, the start first, not repeated.
+    Only the portals ``start:stop`` of the lists are used (portal 0 above meaning portal ``start``).
     """
-    n = len(bx)
-    ex, ey = (bx[0], by[0]) if start_black else (wx[0], wy[0])
+    n = len(bx) if stop is None else stop
+    ex, ey = (bx[start], by[start]) if start_black else (wx[start], wy[start])
     side_x, side_y = (bx, by) if start_black else (wx, wy)
     # Leave out the fan of portals around the start point at both ends of the chain.
-    lo = 0
+    lo = start
     while lo < n and side_x[lo] == ex and side_y[lo] == ey:
         lo += 1
     hi = n
@@ -151,36 +154,75 @@ def clean_ring(ring: list[tuple[int, int]]) -> list[tuple[int, int]]:
     The ring is a list of integer points without the closing repeat; the result may have fewer than three
     points, meaning the ring had no area.
     """
+    return _clean(ring)[0]
+
+
+def ring_loops(path: list[tuple[int, int]]) -> tuple[list[list[tuple[int, int]]], bool]:
+    """The loops of area of a closed shortest path, and whether anything of zero width was cut off.
+
+    The path is cleaned (:func:`clean_ring`), split where it touches itself (:func:`split_loops`) and each
+    loop cleaned again; loops without area are left out. The flag is True when the path doubled back
+    somewhere, touched itself or lost a loop: only then can pixels of its corridor end up outside the
+    figure (black) or inside it (white).
+    """
+    ring, reversed_ = _clean(path)
+    pieces = split_loops(ring) if len(ring) >= 3 else [ring]
+    degenerate = reversed_ or len(pieces) > 1
+    loops = []
+    for piece in pieces:
+        loop, rev = _clean(piece) if len(pieces) > 1 else (piece, False)
+        degenerate = degenerate or rev
+        if len(loop) >= 3 and signed_area2(loop) != 0:
+            loops.append(loop)
+        else:
+            degenerate = True
+    return loops, degenerate
+
+
+def _clean(ring: list[tuple[int, int]]) -> tuple[list[tuple[int, int]], bool]:
     out: deque[tuple[int, int]] = deque()
+    reversed_ = False
     for p in ring:
-        _push(out, p)
+        reversed_ |= _push(out, p)
     if out:
-        _push(out, out[0])
+        reversed_ |= _push(out, out[0])
     # Close the seam, where the first vertex meets the last, until nothing changes there.
     while len(out) >= 3:
         if out[-1] == out[0]:
             out.pop()
+            reversed_ = True
         elif _collinear(out[-2], out[-1], out[0]):
+            reversed_ |= _backwards(out[-2], out[-1], out[0])
             out.pop()
         elif _collinear(out[-1], out[0], out[1]):
+            reversed_ |= _backwards(out[-1], out[0], out[1])
             out.popleft()
         else:
             break
-    return list(out)
+    return list(out), reversed_
 
 
 def _collinear(p: tuple[int, int], q: tuple[int, int], r: tuple[int, int]) -> bool:
     return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) == 0
 
 
-def _push(out: deque[tuple[int, int]], p: tuple[int, int]) -> None:
+def _backwards(p: tuple[int, int], q: tuple[int, int], r: tuple[int, int]) -> bool:
+    """p -> q -> r turns back at q (the three being collinear)."""
+    return (q[0] - p[0]) * (r[0] - q[0]) + (q[1] - p[1]) * (r[1] - q[1]) <= 0
+
+
+def _push(out: deque[tuple[int, int]], p: tuple[int, int]) -> bool:
+    """Append p, first popping the vertices it makes collinear; True when the ring doubled back."""
     if out and out[-1] == p:
-        return
+        return True
+    reversed_ = False
     while len(out) >= 2 and _collinear(out[-2], out[-1], p):
+        reversed_ |= _backwards(out[-2], out[-1], p)
         out.pop()
         if out[-1] == p:
-            return
+            return True
     out.append(p)
+    return reversed_
 
 
 def split_loops(ring: list[tuple[int, int]]) -> list[list[tuple[int, int]]]:

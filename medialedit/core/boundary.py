@@ -24,6 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+from scipy import ndimage
 from shapely.geometry import MultiPolygon, Polygon
 
 from medialedit.core import _lattice
@@ -79,48 +80,60 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     padded[1:-1, 1:-1] = arr.astype(bool, copy=False)
     pix = padded.tobytes()
 
-    shells: list[list[tuple[int, int]]] = []
-    holes: list[list[tuple[int, int]]] = []
-    black_points: list[np.ndarray] = []
-    white_points: list[np.ndarray] = []
+    shells: list[tuple[list[tuple[int, int]], int]] = []  # (loop, a black point of its component)
+    holes: list[tuple[list[tuple[int, int]], int]] = []
     seen: set[int] = set()
+    bs: list[int] = []  # black and white ends of the portals of all corridors, one corridor after another
+    ws: list[int] = []
+    corridors: list[tuple[int, int, bool, int]] = []  # (first portal, end, outer, a black point of it)
     # The first unseen two-coloured horizontal edge in raster order of each corridor ends, on its right,
-    # at the corridor's extreme point: black for an outer ring, white for a hole.
+    # at the corridor's extreme point: black for an outer ring, white for a hole. Its left end (a hole's)
+    # or right end (an outer ring's) is a black point of the component the ring belongs to.
     for s in _lattice.horizontal_portals(padded).tolist():
         if s in seen:
             continue
         outer = pix[s + 1] == 1
         b, wt = (s + 1, s) if outer else (s, s + 1)
-        bs, ws = _lattice.walk_corridor(pix, wp, b, wt, seen)
-        bflat = np.asarray(bs)
-        wflat = np.asarray(ws)
-        black_points.append(bflat)
-        white_points.append(wflat)
-        by, bx = np.divmod(bflat, wp)  # padded flat index -> padded (row, col); the shift comes later
-        wy, wx = np.divmod(wflat, wp)
-        path = _lattice.shortest_closed_path(bx.tolist(), by.tolist(), wx.tolist(), wy.tolist(), outer)
-        path = [(x - 1, y - 1) for x, y in path]
-        for loop in _lattice.split_loops(_lattice.clean_ring(path)):
-            loop = _lattice.clean_ring(loop)
-            if len(loop) < 3:
-                continue
-            area2 = _lattice.signed_area2(loop)
-            if area2 > 0:
-                shells.append(loop)
-            elif area2 < 0:
-                holes.append(loop)
+        first = len(bs)
+        _lattice.walk_corridor(pix, wp, b, wt, seen, bs, ws)
+        corridors.append((first, len(bs), outer, b))
+
+    bflat = np.asarray(bs)
+    wflat = np.asarray(ws)
+    # Padded flat index -> image (x, y), for all portals at once (the padding shifts by one).
+    by, bx = np.divmod(bflat, wp)
+    wy, wx = np.divmod(wflat, wp)
+    bx, by, wx, wy = (bx - 1).tolist(), (by - 1).tolist(), (wx - 1).tolist(), (wy - 1).tolist()
+    partial: list[tuple[int, int]] = []  # portal ranges of the corridors that lost something
+    dropped_whole: list[tuple[int, int]] = []  # ... of outer corridors without any area
+    filled_whole: list[tuple[int, int]] = []  # ... of hole corridors without any area
+    for first, end, outer, b in corridors:
+        path = _lattice.shortest_closed_path(bx, by, wx, wy, outer, first, end)
+        loops, degenerate = _lattice.ring_loops(path)
+        if not loops:
+            # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
+            # (all its pixels filled).
+            (dropped_whole if outer else filled_whole).append((first, end))
+            continue
+        if degenerate:
+            partial.append((first, end))
+        for loop in loops:
+            (shells if _lattice.signed_area2(loop) > 0 else holes).append((loop, b))
 
     if not shells:
         raise FigureError(
             "the figure has no part of non-zero width (only isolated pixels or one-pixel lines); "
             "upsample the image to keep thin parts"
         )
-    figure = _assemble(shells, holes)
+    figure, repaired = _assemble(shells, holes, padded)
     shapely.prepare(figure)
-    xs, ys = _unique_points(black_points, wp)
-    dropped = len(xs) - int(np.count_nonzero(shapely.intersects_xy(figure, xs, ys)))
-    xs, ys = _unique_points(white_points, wp)
-    filled = int(np.count_nonzero(shapely.contains_xy(figure, xs, ys)))
+    if repaired:
+        # An overlay joined or cut rings: count over every corridor point.
+        dropped, filled = _count_exact(figure, bflat, wflat, [(0, len(bs))], wp)
+    else:
+        dropped, filled = _count_exact(figure, bflat, wflat, partial, wp)
+        dropped += _count_unique(bflat, dropped_whole)
+        filled += _count_unique(wflat, filled_whole)
     parts = shapely.get_parts(figure)
     return Boundary(
         figure=figure,
@@ -131,32 +144,38 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     )
 
 
-def _assemble(shells: list[list[tuple[int, int]]], holes: list[list[tuple[int, int]]]) -> Figure:
-    """Polygons from outer loops (counter-clockwise) and hole loops (clockwise): each hole goes into the
-    smallest outer loop containing it."""
-    owner = np.zeros(len(holes), dtype=np.int64)
-    if holes and len(shells) > 1:
-        shell_polys = np.array([Polygon(s) for s in shells], dtype=object)
-        hole_polys = np.array([Polygon(hl) for hl in holes], dtype=object)
-        areas = shapely.area(shell_polys)
-        hole_idx, shell_idx = shapely.STRtree(shell_polys).query(hole_polys, predicate="within")
-        best = np.full(len(holes), np.inf)
-        owner[:] = -1
-        for hi, si in zip(hole_idx.tolist(), shell_idx.tolist(), strict=True):
-            if areas[si] < best[hi]:
-                best[hi] = areas[si]
-                owner[hi] = si
+def _assemble(
+    shells: list[tuple[list[tuple[int, int]], int]],
+    holes: list[tuple[list[tuple[int, int]], int]],
+    padded: np.ndarray,
+) -> tuple[Figure, bool]:
+    """Polygons from outer loops (counter-clockwise) and hole loops (clockwise), and whether a shapely
+    overlay had to repair them.
+
+    A hole belongs to the 8-connected component of the black points on its corridor; within a component
+    with several outer loops (it touches itself at a point), to the smallest one that contains it.
+    """
     members: list[list[list[tuple[int, int]]]] = [[] for _ in shells]
-    for hi, si in enumerate(owner.tolist()):
-        if si >= 0:  # a hole outside every outer loop cannot arise from a corridor; ignore it if it did
-            members[si].append(holes[hi])
-    polys = [Polygon(shell, member) for shell, member in zip(shells, members, strict=True)]
+    if holes and len(shells) == 1:
+        members[0] = [loop for loop, _ in holes]
+    elif holes:
+        labels = ndimage.label(padded, structure=np.ones((3, 3), dtype=bool))[0].ravel()
+        by_component: dict[int, list[int]] = {}
+        for i, (_, point) in enumerate(shells):
+            by_component.setdefault(int(labels[point]), []).append(i)
+        for loop, point in holes:
+            candidates = by_component.get(int(labels[point]), [])
+            if len(candidates) == 1:
+                members[candidates[0]].append(loop)
+            elif candidates:
+                members[_smallest_container(loop, [shells[i][0] for i in candidates], candidates)].append(loop)
+    polys = [Polygon(shell, member) for (shell, _), member in zip(shells, members, strict=True)]
     repaired = False
     for i, poly in enumerate(polys):
         if not poly.is_valid:
-            # A hole touching its outer ring along a segment (a zero-width link closing a loop): the
-            # difference cuts the loop there.
-            outer = Polygon(shells[i])
+            # A hole touching its outer ring or another hole along a segment (a zero-width link):
+            # the difference cuts the figure there.
+            outer = Polygon(shells[i][0])
             polys[i] = outer.difference(shapely.union_all([Polygon(hl) for hl in members[i]]))
             repaired = True
     parts = [p for poly in polys for p in shapely.get_parts(poly) if p.geom_type == "Polygon" and not p.is_empty]
@@ -166,7 +185,17 @@ def _assemble(shells: list[list[tuple[int, int]]], holes: list[list[tuple[int, i
         repaired = True
     if repaired:
         result = _tidy(result)
-    return result
+    return result, repaired
+
+
+def _smallest_container(loop: list[tuple[int, int]], outers: list[list[tuple[int, int]]], ids: list[int]) -> int:
+    hole = Polygon(loop)
+    best, best_area = ids[0], np.inf
+    for outer, i in zip(outers, ids, strict=True):
+        poly = Polygon(outer)
+        if poly.area < best_area and poly.covers(hole):
+            best, best_area = i, poly.area
+    return best
 
 
 def _tidy(geom: Figure) -> Figure:
@@ -191,13 +220,32 @@ def _clean_coords(coords) -> list[tuple[int, int]]:
     return _lattice.clean_ring(ring)
 
 
-def _unique_points(chunks: list[np.ndarray], wp: int) -> tuple[np.ndarray, np.ndarray]:
-    """The distinct corridor points of one colour as image (x, y) float arrays.
+def _count_exact(
+    figure: Figure, bflat: np.ndarray, wflat: np.ndarray, ranges: list[tuple[int, int]], wp: int
+) -> tuple[int, int]:
+    """(black points the closed figure does not cover, white points inside its open interior) among the
+    points of the portals in ``ranges``. Points off every corridor need no check: a black one is a corner
+    of an all-black triangle, which lies inside the figure, a white one of an all-white triangle outside."""
+    if not ranges:
+        return 0, 0
+    xs, ys = _unique_xy(_gather(bflat, ranges), wp)
+    dropped = len(xs) - int(np.count_nonzero(shapely.intersects_xy(figure, xs, ys)))
+    xs, ys = _unique_xy(_gather(wflat, ranges), wp)
+    filled = int(np.count_nonzero(shapely.contains_xy(figure, xs, ys)))
+    return dropped, filled
 
-    Only corridor points can be dropped or filled: every other black point is a corner of an all-black
-    triangle, which lies inside the figure, and every other white point one of an all-white triangle."""
-    flat = np.unique(np.concatenate(chunks))
-    ys, xs = np.divmod(flat, wp)
+
+def _gather(flat: np.ndarray, ranges: list[tuple[int, int]]) -> np.ndarray:
+    return np.concatenate([flat[a:b] for a, b in ranges])
+
+
+def _count_unique(flat: np.ndarray, ranges: list[tuple[int, int]]) -> int:
+    return int(len(np.unique(_gather(flat, ranges)))) if ranges else 0
+
+
+def _unique_xy(flat: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray]:
+    """Distinct padded flat points as image (x, y) float arrays."""
+    ys, xs = np.divmod(np.unique(flat), wp)
     return xs.astype(float) - 1.0, ys.astype(float) - 1.0
 
 
