@@ -149,9 +149,11 @@ def make_hand() -> Image.Image:
     """A left hand seen from the back, five spread fingers, the thumb out to the side (440 x 520)."""
     knuckles = [(160, 262), (206, 246), (252, 250), (292, 270)]
     palm = unary_union([disk(x, y + 6, 26) for x, y in knuckles]
-                       + [disk(190, 392, 42), disk(262, 396, 40), disk(300, 330, 24)]).convex_hull
-    wrist = unary_union([disk(204, 414, 38), disk(256, 416, 36), disk(210, 476, 30), disk(250, 478, 30)])
-    parts = [palm, wrist.convex_hull]
+                       + [disk(192, 388, 44), disk(258, 392, 42), disk(298, 330, 26)]).convex_hull
+    # the wrist narrows below the palm; the heel of the thumb bulges on its side
+    wrist = unary_union([disk(196, 400, 40), disk(256, 404, 38), disk(210, 476, 30), disk(250, 478, 30)])
+    thenar = unary_union([disk(178, 360, 34), disk(196, 400, 38)]).convex_hull
+    parts = [palm, wrist.convex_hull, thenar]
     # (knuckle, direction clockwise from up, phalanx lengths, radii from knuckle to tip)
     fingers = [
         (knuckles[0], -20.0, (62, 38, 30), (23, 20, 18, 16)),   # index
@@ -171,7 +173,7 @@ def make_hand() -> Image.Image:
     thumb.append(polar(*thumb[-1], 48, -46.0))
     thumb.append(polar(*thumb[-1], 36, -36.0))
     parts.append(limb(thumb, (34, 25, 21, 18)))
-    hand = soften(unary_union(parts), fillet=9.0)
+    hand = soften(unary_union(parts), fillet=9.0, round_off=8.0)
     return binary_image(hand, 440, 520)
 
 
