@@ -300,3 +300,20 @@ def test_bend_limb_script_moves_the_colour_texture_with_the_limb(tmp_path):
     # the leg's own green came along (not the sand colour, not a flat fill)
     assert np.abs(after - before).max() < 30
     assert np.abs(after - src[0, 0]).max() > 60
+
+
+def test_a_joint_on_a_scissors_ring_is_refused_as_the_readme_says():
+    document = pytest.importorskip("medialedit.core.document")
+    errors = pytest.importorskip("medialedit.core.errors")
+    mask = oracle_mask("scissors.png")
+    skel, dist = medial_axis(mask, return_distance=True)
+    # a point in the middle of the upper ring's left side (the ring is about 15 px thick)
+    ys, xs = np.nonzero(skel & (dist >= 6))
+    pick = (xs < 80) & (ys < 110)
+    assert pick.any()
+    x, y = float(xs[pick][0]), float(ys[pick][0])
+    doc = document.EditDocument.from_image(str(EXAMPLES / "scissors.png"))
+    before = doc.figure
+    with pytest.raises(errors.DeformationError):
+        doc.apply(document.Rotation(x, y, x, y - 30, 20))
+    assert doc.figure.equals(before) and doc.operations == ()
