@@ -81,6 +81,7 @@ class Preview:
     angle: float
     figure: object
     target: tuple[float, float] | None = None  # the (tx, ty) given to the core (default: ``start``)
+    released: bool = False  # the button is up: shown until the document has applied it
 
 
 def mouse_angle(centre: tuple[float, float], point: tuple[float, float]) -> float:
@@ -380,8 +381,8 @@ class ViewerModel(QObject):
 
     def drag_to(self, x: float, y: float, *, snap: bool = False) -> float:
         """Follow the mouse at (x, y): the angle turned since the press, snapped to 15 degrees with ``snap``."""
-        if self.preview is None:
-            return 0.0
+        if self.preview is None or self.preview.released:
+            return 0.0 if self.preview is None else self.preview.angle
         p = self.preview
         centre = (float(p.cut.centre[0]), float(p.cut.centre[1]))
         if math.hypot(x - centre[0], y - centre[1]) < 1e-9:
@@ -395,14 +396,19 @@ class ViewerModel(QObject):
         return angle
 
     def finish_drag(self) -> Rotation | None:
-        """End the drag: the :class:`Rotation` to apply (``None`` for no drag or a zero angle)."""
-        if self.preview is None:
+        """End the drag: the :class:`Rotation` to apply (``None`` for no drag or a zero angle).
+
+        The preview stays, marked ``released``, until :meth:`set_document` shows the result (or a failure)."""
+        if self.preview is None or self.preview.released:
             return None
         p = self.preview
-        self.preview = None
-        self.preview_changed.emit()
         if p.angle == 0.0:
+            self.preview = None
+            self.preview_changed.emit()
             return None
+        # the preview stays on screen, frozen, until the new document is shown (no flash of the old pose)
+        self.preview = Preview(p.cut, p.start, p.angle, p.figure, p.target, released=True)
+        self.preview_changed.emit()
         x, y = self.selection.click if self.selection is not None else p.cut.centre
         tx, ty = p.target if p.target is not None else p.start
         return Rotation(x=float(x), y=float(y), tx=tx, ty=ty, angle=p.angle)

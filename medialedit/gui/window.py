@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 from PySide6.QtCore import QSettings, Qt, QTimer
-from PySide6.QtGui import QAction, QActionGroup, QKeySequence, QUndoCommand, QUndoStack
+from PySide6.QtGui import QUndoStack
 from PySide6.QtWidgets import (
     QDockWidget,
     QFileDialog,
@@ -24,16 +24,17 @@ from PySide6.QtWidgets import (
     QMessageBox,
     QProgressBar,
     QScrollArea,
-    QStyle,
 )
 
 from medialedit.core.document import EditDocument, Rotation
 from medialedit.core.errors import MedialEditError
 from medialedit.core.image import MaskOptions
-from medialedit.core.render import render
+from medialedit.core.render import export_png, export_svg, render
 from medialedit.gui.canvas import Canvas
+from medialedit.gui.commands import DocumentCommand, RotateCommand, rotation_text
 from medialedit.gui.jobs import JobRunner
-from medialedit.gui.model import LAYER_TITLES, LAYERS, Mode, ViewerModel
+from medialedit.gui.menus import ActionsMixin
+from medialedit.gui.model import Mode, ViewerModel
 from medialedit.gui.panel import Panel
 
 APP_NAME = "medialedit"
@@ -45,67 +46,7 @@ OPEN_FILTER = (
 )
 
 
-def _exporter(name: str):
-    """The core's export function ``name`` (``export_png``, ``export_svg``)."""
-    import importlib
-
-    for module in ("medialedit.core.render", "medialedit.core.export"):
-        try:
-            fn = getattr(importlib.import_module(module), name, None)
-        except ModuleNotFoundError:
-            continue
-        if fn is not None:
-            return fn
-    raise MedialEditError(f"this build has no {name.replace('_', ' ')}")
-
-
-def rotation_text(rotation: Rotation, joint: tuple[float, float] | None = None) -> str:
-    """The undo entry of a rotation, e.g. ``Rotate 30 deg at (120, 88)``."""
-    x, y = joint if joint is not None else (rotation.x, rotation.y)
-    angle = f"{rotation.angle:.1f}".removesuffix(".0")
-    return f"Rotate {angle} deg at ({x:.0f}, {y:.0f})"
-
-
-class RotateCommand(QUndoCommand):
-    """A rotation already applied to the document; undo and redo go through the document's own history."""
-
-    def __init__(self, window: MainWindow, text: str) -> None:
-        super().__init__(text)
-        self.window = window
-        self._applied = True
-
-    def redo(self) -> None:  # noqa: D102
-        if self._applied:  # pushed after the job applied it
-            self._applied = False
-            return
-        self.window.model.redo()
-        self.window.refresh_image()
-
-    def undo(self) -> None:  # noqa: D102
-        self.window.model.undo()
-        self.window.refresh_image()
-
-
-class DocumentCommand(QUndoCommand):
-    """Replacing the whole document (a drawn polygon, a new binarization); undo brings the old one back."""
-
-    def __init__(self, window: MainWindow, old: EditDocument | None, new: EditDocument, text: str) -> None:
-        super().__init__(text)
-        self.window, self.old, self.new = window, old, new
-        self._applied = True
-
-    def redo(self) -> None:  # noqa: D102
-        if self._applied:
-            self._applied = False
-            return
-        self.window.show_document(self.new)
-
-    def undo(self) -> None:  # noqa: D102
-        if self.old is not None:
-            self.window.show_document(self.old)
-
-
-class MainWindow(QMainWindow):
+class MainWindow(ActionsMixin, QMainWindow):
     """The editor window. ``settings`` defaults to the user's QSettings (tests pass their own)."""
 
     def __init__(self, settings: QSettings | None = None) -> None:
@@ -153,113 +94,6 @@ class MainWindow(QMainWindow):
         self._update_actions()
 
     # ------------------------------------------------------------------ set-up
-    def _action(self, text: str, slot, shortcuts=(), tip: str = "") -> QAction:
-        action = QAction(text, self)
-        if shortcuts:
-            action.setShortcuts([QKeySequence(s) for s in shortcuts])
-        if tip:
-            action.setStatusTip(tip)
-        action.triggered.connect(lambda _checked=False: slot())
-        self.addAction(action)
-        return action
-
-    def _make_actions(self) -> None:
-        a = self._action
-        self.act_open = a("&Open...", self.open_dialog, ["Ctrl+O"], "Open an image or a saved session")
-        self.act_save = a("&Save Session...", self.save_session_dialog, ["Ctrl+S"], "Save the edit as a session")
-        self.act_png = a("Export &PNG...", self.export_png_dialog, ["Ctrl+E"], "Save the bent image as PNG")
-        self.act_svg = a("Export S&VG...", self.export_svg_dialog, [], "Save figure and skeleton as SVG")
-        self.act_quit = a("&Quit", self.close, ["Ctrl+Q"])
-        self.act_undo = a("&Undo", self.undo, ["Ctrl+Z"])
-        self.act_redo = a("&Redo", self.redo, ["Ctrl+Shift+Z", "Ctrl+Y"])
-        self.act_apply = a("&Apply Angle", lambda: self.apply_angle(self.panel.angle.value()), ["Ctrl+Return"])
-        self.act_fit = a("&Fit to Window", self.canvas.fit, ["Ctrl+0"])
-        self.act_zoom_in = a("Zoom &In", lambda: self.canvas.zoom(1.25), ["Ctrl++", "Ctrl+="])
-        self.act_zoom_out = a("Zoom &Out", lambda: self.canvas.zoom(0.8), ["Ctrl+-"])
-        self.act_rotate = a("&Rotate Mode", lambda: self.set_mode(Mode.ROTATE), ["R"], "Click a joint, drag to bend")
-        self.act_draw = a("&Draw Mode", lambda: self.set_mode(Mode.DRAW), ["D"], "Click vertices, Enter closes")
-        group = QActionGroup(self)
-        for act in (self.act_rotate, self.act_draw):
-            act.setCheckable(True)
-            group.addAction(act)
-        self.act_rotate.setChecked(True)
-        self.layer_actions: dict[str, QAction] = {}
-        for i, name in enumerate(LAYERS):
-            act = QAction(LAYER_TITLES[name], self)
-            act.setCheckable(True)
-            act.setChecked(self.model.layers[name])
-            act.setShortcut(QKeySequence(f"Ctrl+{i + 1}"))
-            act.toggled.connect(lambda on, n=name: self.model.set_layer(n, on))
-            self.addAction(act)
-            self.layer_actions[name] = act
-        self.model.layers_changed.connect(self._sync_layers)
-
-        bar = self.menuBar()
-        file_menu = bar.addMenu("&File")
-        file_menu.addAction(self.act_open)
-        self.recent_menu = file_menu.addMenu("Open &Recent")
-        self.recent_menu.aboutToShow.connect(self._fill_recent)
-        file_menu.addAction(self.act_save)
-        file_menu.addSeparator()
-        file_menu.addAction(self.act_png)
-        file_menu.addAction(self.act_svg)
-        file_menu.addSeparator()
-        file_menu.addAction(self.act_quit)
-        edit_menu = bar.addMenu("&Edit")
-        edit_menu.addAction(self.act_undo)
-        edit_menu.addAction(self.act_redo)
-        edit_menu.addSeparator()
-        edit_menu.addAction(self.act_apply)
-        edit_menu.addSeparator()
-        edit_menu.addAction(self.act_rotate)
-        edit_menu.addAction(self.act_draw)
-        view_menu = bar.addMenu("&View")
-        view_menu.addAction(self.act_fit)
-        view_menu.addAction(self.act_zoom_in)
-        view_menu.addAction(self.act_zoom_out)
-        view_menu.addSeparator()
-        for act in self.layer_actions.values():
-            view_menu.addAction(act)
-        view_menu.addSeparator()
-        view_menu.addAction(self.dock.toggleViewAction())
-        help_menu = bar.addMenu("&Help")
-        help_menu.addAction(self._action("&How to Edit", self._show_help, ["F1"]))
-
-        style = self.style()
-        icons = {
-            self.act_open: (QStyle.StandardPixmap.SP_DialogOpenButton, "Open"),
-            self.act_save: (QStyle.StandardPixmap.SP_DialogSaveButton, "Save"),
-            self.act_png: (QStyle.StandardPixmap.SP_FileIcon, "Export PNG"),
-            self.act_undo: (QStyle.StandardPixmap.SP_ArrowBack, "Undo"),
-            self.act_redo: (QStyle.StandardPixmap.SP_ArrowForward, "Redo"),
-            self.act_fit: (QStyle.StandardPixmap.SP_TitleBarMaxButton, "Fit"),
-        }
-        for act, (pixmap, short) in icons.items():
-            act.setIcon(style.standardIcon(pixmap))
-            act.setIconText(short)
-        self.act_rotate.setIconText("Rotate")
-        self.act_draw.setIconText("Draw")
-        tools = self.addToolBar("Main")
-        tools.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
-        tools.setObjectName("main-toolbar")
-        for act in (
-            self.act_open,
-            self.act_save,
-            self.act_png,
-            None,
-            self.act_undo,
-            self.act_redo,
-            None,
-            self.act_rotate,
-            self.act_draw,
-            None,
-            self.act_fit,
-        ):
-            if act is None:
-                tools.addSeparator()
-            else:
-                tools.addAction(act)
-
     def _make_status_bar(self) -> None:
         bar = self.statusBar()
         self.coord_label = QLabel("")
@@ -448,7 +282,7 @@ class MainWindow(QMainWindow):
         sel = self.model.selection
         joint = (sel.joint_point.x, sel.joint_point.y) if sel is not None else None
         text = rotation_text(rotation, joint)
-        self.model.set_document(doc)  # drop selection and preview: the skeleton is about to change
+        self.model.clear_hover()  # the skeleton is about to change; a released drag's preview stays shown
 
         def work():
             t0 = time.perf_counter()
@@ -545,7 +379,7 @@ class MainWindow(QMainWindow):
         """Export the bent image as PNG through the core."""
         doc = self._document_or_message()
         if doc is not None:
-            self._write(lambda: _exporter("export_png")(doc, path), path, "Exporting PNG")
+            self._write(lambda: export_png(doc, path), path, "Exporting PNG")
 
     def export_svg(self, path: str) -> None:
         """Export the figure and skeleton as SVG through the core, with the layers shown now."""
@@ -553,8 +387,7 @@ class MainWindow(QMainWindow):
         if doc is None:
             return
         full, circles, eps = self.model.layers["full"], self.model.layers["circles"], self.model.prune_eps
-        export = _exporter("export_svg")
-        self._write(lambda: export(doc, path, full=full, circles=circles, prune_eps=eps), path, "Exporting SVG")
+        self._write(lambda: export_svg(doc, path, full=full, circles=circles, prune_eps=eps), path, "Exporting SVG")
 
     def _write(self, fn, path: str, what: str, clean: bool = False) -> None:
         if self.busy:

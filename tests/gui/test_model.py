@@ -147,10 +147,12 @@ def test_drag_preview_follows_core_and_release_applies_the_same_rotation(model):
     assert same_figure(model.preview.figure, cut.figure_at(angle))
     assert len(calls) >= 2
     rotation = model.finish_drag()
-    assert model.preview is None
+    assert model.preview.released and model.preview.angle == angle  # shown until the result is
+    assert model.drag_to(*STEM_TIP) == angle and model.finish_drag() is None
     assert rotation == Rotation(*STEM, *STEM_TIP, angle)
     before = model.document.figure
     model.apply(rotation)
+    assert model.preview is None
     # the core, called directly, gives the same new figure
     sk = build_skeleton(before)
     point = snap_joint(sk, *STEM)
