@@ -97,6 +97,7 @@ class EditDocument:
         mask: np.ndarray | None = None,
         drawn: np.ndarray | None = None,
         dropped_pixels: int = 0,
+        filled_pixels: int = 0,
     ) -> None:
         self.source = source
         self.mask_options = mask_options
@@ -104,6 +105,7 @@ class EditDocument:
         self.drawn = drawn
         self.size = (int(size[0]), int(size[1]))
         self.dropped_pixels = int(dropped_pixels)
+        self.filled_pixels = int(filled_pixels)
         self._initial = (figure, skeleton)
         self._steps: list[Step] = []
         self._applied = 0
@@ -138,6 +140,7 @@ class EditDocument:
             mask_options=options,
             mask=mask,
             dropped_pixels=boundary.dropped_pixels,
+            filled_pixels=int(getattr(boundary, "filled_pixels", 0)),
         )
 
     @classmethod

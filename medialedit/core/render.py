@@ -1,10 +1,12 @@
 """Rendering the edited figure as an image of the source's size.
 
-Binary sources (two colours) are drawn in their own polarity: every pixel whose centre lies in the closed
-figure gets the figure's colour; pixels that no rotation touched keep the source's own value, so an
-unedited document renders as its source exactly. Colour sources move their pixels with the shape: each
-output pixel is mapped back through the applied rotations in reverse order and sampled *once* from the
-original source (bilinear), so no blur builds up with the number of edits:
+Binary sources (two colours) are drawn in their own polarity: every pixel whose centre lies in the figure
+gets the figure's colour. Centres exactly on the outline are ambiguous (the minimal-perimeter polygon runs
+through figure and background centres alike): where no rotation moved them they keep the source's value, so
+an unedited document renders as its source except where the boundary stage filled or dropped pixels.
+Colour sources move their pixels with the shape: each output pixel is mapped back through the applied
+rotations in reverse order and sampled *once* from the original source (bilinear), so no blur builds up
+with the number of edits:
 
 - in the joint disk of rotation k the pixel turns back by a fraction of the angle that goes from 0 on the
   disk's arc bordering the rest to 1 on the arc bordering the turned part (linearly in the angle around the
@@ -286,6 +288,8 @@ def render_figure(
     background: str = "border",
 ) -> np.ndarray:
     """Render ``figure``, reached from the document's initial figure through ``motions``; (H, W, 4) uint8."""
+    if background not in ("border", "inpaint"):
+        raise MedialEditError(f"unknown background fill {background!r}: use 'border' or 'inpaint'")
     w, h = document.size
     kind, fg, bg = _source_kind(document)
     inside = figure_raster(figure, (h, w))
@@ -293,9 +297,12 @@ def render_figure(
     if kind == "binary":
         value = inside.astype(float)
         if document.mask is not None and document.mask.shape == (h, w):
+            # centres exactly on the outline (the minimal-perimeter polygon runs through figure and
+            # background centres alike) keep the source's value where no rotation moved them
             rows, cols = np.nonzero(inside)
-            pts = np.column_stack([cols, rows]).astype(float)
-            _, untouched = map_back(pts, motions)
+            edge = ~shapely.contains_xy(figure, cols.astype(float), rows.astype(float))
+            rows, cols = rows[edge], cols[edge]
+            _, untouched = map_back(np.column_stack([cols, rows]).astype(float), motions)
             value[rows[untouched], cols[untouched]] = document.mask[rows[untouched], cols[untouched]]
         if cov is not None:
             value = cov
