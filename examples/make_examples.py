@@ -26,16 +26,8 @@ from shapely.ops import unary_union
 HERE = Path(__file__).resolve().parent
 SUPERSAMPLE = 4
 
-# The project writes files only through its atomic writer; fall back to a plain write when the package is
-# not importable (running the script from a bare checkout without `pip install -e .`).
-sys.path.insert(0, str(HERE.parent))
-try:
-    from medialedit.core.atomic import write_atomic
-except ImportError:  # pragma: no cover - only without the package
-    def write_atomic(path, write):  # type: ignore[no-redef]
-        with open(path, "wb") as f:
-            write(f)
-        return Path(path)
+sys.path.insert(0, str(HERE.parent))  # run from a checkout without installing
+from medialedit.core.atomic import write_atomic  # noqa: E402  (every file goes through the atomic writer)
 
 
 # ----------------------------------------------------------------------------------------------- geometry
@@ -63,7 +55,9 @@ def limb(points: Sequence[tuple[float, float]], radii: Sequence[float]) -> Polyg
     return unary_union(parts)
 
 
-def smooth_curve(points: Sequence[tuple[float, float]], radii: Sequence[float], steps: int = 8):
+def smooth_curve(
+    points: Sequence[tuple[float, float]], radii: Sequence[float], steps: int = 8
+) -> tuple[list[tuple[float, float]], list[float]]:
     """Catmull-Rom interpolation of a polyline and its radii, for smoothly curved limbs (tails, fingers)."""
     p = np.asarray(points, float)
     r = np.asarray(radii, float)
@@ -86,7 +80,7 @@ def curved_limb(points: Sequence[tuple[float, float]], radii: Sequence[float]) -
     return limb(*smooth_curve(points, radii))
 
 
-def soften(geom, fillet: float = 4.0, round_off: float = 1.5):
+def soften(geom: Polygon | MultiPolygon, fillet: float = 4.0, round_off: float = 1.5) -> Polygon | MultiPolygon:
     """Fillet the concave corners (where limbs meet the body) and round the convex ones slightly."""
     g = geom.buffer(fillet, quad_segs=16).buffer(-fillet, quad_segs=16)
     if round_off > 0:
@@ -101,7 +95,7 @@ def polar(x: float, y: float, length: float, deg_from_up: float) -> tuple[float,
 
 
 # ------------------------------------------------------------------------------------------- rasterizing
-def coverage(geom, width: int, height: int) -> np.ndarray:
+def coverage(geom: Polygon | MultiPolygon, width: int, height: int) -> np.ndarray:
     """Fraction of each pixel covered by ``geom``, (height, width) float in [0, 1], from 4x supersampling."""
     s = SUPERSAMPLE
     canvas = Image.new("L", (width * s, height * s), 0)
@@ -121,7 +115,7 @@ def coverage(geom, width: int, height: int) -> np.ndarray:
     return np.asarray(small, dtype=np.float64) / 255.0
 
 
-def binary_image(geom, width: int, height: int) -> Image.Image:
+def binary_image(geom: Polygon | MultiPolygon, width: int, height: int) -> Image.Image:
     """Black figure (0) on white (255), strictly two-valued."""
     inside = coverage(geom, width, height) >= 0.5
     return Image.fromarray(np.where(inside, 0, 255).astype(np.uint8), mode="L")
