@@ -33,6 +33,7 @@ Site numbers: ``0 .. n-1`` are the segments, ``n + i`` is the point site at vert
 from __future__ import annotations
 
 from dataclasses import dataclass
+from operator import attrgetter
 
 import numpy as np
 import pyvoronoi
@@ -343,11 +344,31 @@ def run_boost(a: np.ndarray, b: np.ndarray):
     V = pv.GetVertices()
     E = pv.GetEdges()
     C = pv.GetCells()
-    vxy = np.array([(v.X, v.Y) for v in V], dtype=np.float64).reshape(-1, 2)
-    edges = np.array([(e.start, e.end, e.cell, e.twin, e.is_primary, e.is_linear) for e in E], dtype=np.int64)
-    edges = edges.reshape(-1, 6)
-    cells = np.array([(c.site, c.source_category, c.contains_point) for c in C], dtype=np.int64).reshape(-1, 3)
-    return vxy, edges[:, :4], edges[:, 4:].astype(bool), cells
+    return _read_back(V, E, C)
+
+
+def _read_back(V, E, C):
+    """Boost's output objects as arrays; twins are stored next to each other, so the odd half-edges give only
+    their cells (checked by the caller through the twin numbers of a sample)."""
+    vxy = np.array(list(map(attrgetter("X", "Y"), V)), dtype=np.float64).reshape(-1, 2)
+    n = len(E)
+    ev, od = E[0::2], E[1::2]
+    h = len(ev)
+    edges = np.full((n, 4), -1, dtype=np.int64)
+    edges[0::2, 0] = np.fromiter(map(attrgetter("start"), ev), np.int64, h)
+    edges[0::2, 1] = np.fromiter(map(attrgetter("end"), ev), np.int64, h)
+    edges[0::2, 2] = np.fromiter(map(attrgetter("cell"), ev), np.int64, h)
+    edges[1::2, 2] = np.fromiter(map(attrgetter("cell"), od), np.int64, len(od))
+    edges[0::2, 3] = np.fromiter(map(attrgetter("twin"), ev), np.int64, h)
+    edges[1::2, 0] = edges[0::2, 1][: len(od)]
+    edges[1::2, 1] = edges[0::2, 0][: len(od)]
+    edges[1::2, 3] = np.arange(0, 2 * len(od), 2)
+    flags = np.zeros((n, 2), dtype=bool)
+    flags[0::2, 0] = np.fromiter(map(attrgetter("is_primary"), ev), bool, h)
+    flags[0::2, 1] = np.fromiter(map(attrgetter("is_linear"), ev), bool, h)
+    flags[1::2] = flags[0::2][: len(od)]
+    cells = np.array(list(map(attrgetter("site", "source_category", "contains_point"), C)), dtype=np.int64)
+    return vxy, edges, flags, cells.reshape(-1, 3)
 
 
 def parabola_frame(focus: np.ndarray, s0: np.ndarray, s1: np.ndarray):

@@ -149,3 +149,80 @@ def test_refuses_garbage():
     with pytest.raises(FigureError):
         build_skeleton(shapely.box(0, 0, 3e9, 1))
     assert issubclass(SkeletonError, Exception)
+
+
+def _h_shape() -> shapely.Polygon:
+    return shapely.box(0, 0, 10, 60).union(shapely.box(40, 0, 50, 60)).union(shapely.box(10, 25, 40, 35))
+
+
+def test_walk_from_a_branch_node_of_an_h():
+    sk = build_skeleton(_h_shape())
+    sk.check()
+    # the bar meets the left post at a node near (5, 30): the walk into the bar takes the right post along
+    node = sk.nearest_point(5.0, 30.0, snap=3.0)
+    assert node.node is not None and sk.node_degree[node.node] >= 3
+    sides = sk.sides(node)
+    assert len(sides) == sk.node_degree[node.node]
+    into_bar = max(sides, key=lambda s: sk.edge_points(s.edge)[:, 0].max())
+    w = sk.walk(node, into_bar)
+    assert not w.returned and w.partial_edge is None
+    reached = np.vstack([sk.edge_points(e)[:, :2] for e in w.edges])
+    assert reached[:, 0].min() >= 5.0 - 1e-9 and reached[:, 0].max() > 40  # the bar and the right post
+    # and the other sides lead into the left post only
+    for s in sides:
+        if s is not into_bar:
+            pts = np.vstack([sk.edge_points(e)[:, :2] for e in sk.walk(node, s).edges])
+            assert pts[:, 0].max() <= 10.0
+    # the fragments of all sides partition the edges
+    parts = [set(sk.walk(node, s).edges.tolist()) for s in sides]
+    assert sum(len(p) for p in parts) == sk.n_edges and set().union(*parts) == set(range(sk.n_edges))
+
+
+def test_snap_chooses_a_node_only_within_the_radius():
+    sk = build_skeleton(_h_shape())
+    node = sk.nearest_point(5.0, 30.0, snap=3.0)
+    on_edge = sk.nearest_point(*(node.xy + np.array([0.0, 2.0])))  # a skeleton point just beside the node
+    assert on_edge.node is None
+    gap = float(np.hypot(*(on_edge.xy - node.xy)))
+    assert 0.5 < gap < 3.0
+    q = on_edge.xy
+    assert sk.nearest_point(*q, snap=gap + 0.1).node == node.node
+    p = sk.nearest_point(*q, snap=gap - 0.1)
+    assert p.node is None and p.distance < 1e-9 and p.edge == on_edge.edge
+    # a point inside an edge has two tangents, at distance r, on the two sites of its piece
+    assert p.tangents.shape == (2, 2) and len(p.sites) == 2
+    np.testing.assert_allclose(np.hypot(*(p.tangents - p.xy).T), p.r)
+
+
+def _dense_skeleton(sk, step: float = 0.01) -> np.ndarray:
+    """Points every ``step`` px along the true pieces (parabolas from focus and directrix)."""
+    from medialedit.core._parabola import sample_arcs
+
+    out = [sk.nodes]
+    for q in range(len(sk.piece_edge)):
+        pts = sk.piece_points(q)
+        a, b = pts[0, :2], pts[-1, :2]
+        if sk.piece_curved[q]:
+            s0, s1 = sk.piece_sites[q]
+            f, seg = (s0, s1) if sk.site_is_point[s0] else (s1, s0)
+            _, xy = sample_arcs(a[None], b[None], sk.sites[f, :2][None], sk.sites[seg, :2][None],
+                                sk.sites[seg, 2:][None], 1e-6)
+        else:
+            n = max(2, int(np.hypot(*(b - a)) / step) + 1)
+            xy = a + np.linspace(0, 1, n)[:, None] * (b - a)
+        out.append(xy)
+    return np.vstack(out)
+
+
+def test_nearest_point_is_the_true_nearest():
+    fig = shapely.Polygon([(0, 0), (40, 0), (40, 12), (14, 12), (14, 40), (0, 40)]).difference(shapely.box(4, 4, 9, 9))
+    sk = build_skeleton(fig)
+    dense = _dense_skeleton(sk)
+    rng = np.random.default_rng(3)
+    for x, y in rng.uniform(-5, 45, size=(60, 2)):
+        p = sk.nearest_point(x, y)
+        best = np.hypot(*(dense - (x, y)).T).min()
+        assert p.distance <= best + 1e-6  # never worse than the dense brute force
+        assert p.distance >= best - 0.01  # and a real point of the skeleton (within the sampling step)
+        assert p.distance == pytest.approx(np.hypot(p.x - x, p.y - y))
+        assert p.r == pytest.approx(shapely.distance(fig.boundary, shapely.Point(p.x, p.y)), rel=1e-6, abs=1e-9)
