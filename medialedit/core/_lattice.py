@@ -31,12 +31,14 @@ def horizontal_portals(padded: np.ndarray) -> np.ndarray:
     return idx + idx // (wp - 1)
 
 
-def walk_corridor(pix: bytes, wp: int, b: int, w: int, seen: set[int], bs: list[int], ws: list[int]) -> None:
+def walk_corridor(
+    pix: memoryview | bytes, wp: int, b: int, w: int, seen: set[int], bs: list[int], ws: list[int]
+) -> None:
     """Append to ``bs`` and ``ws`` the black and white ends of the portals of the corridor through portal
     (b, w), in walking order, starting with (b, w).
 
-    ``pix`` is the padded mask as bytes (1 = black), ``wp`` its row length. The left ends of the horizontal
-    portals met are added to ``seen``.
+    ``pix`` is the padded mask as bytes or a uint8 memoryview (1 = black), ``wp`` its row length. The left
+    ends of the horizontal portals met are added to ``seen``.
     """
     bs.append(b)
     ws.append(w)

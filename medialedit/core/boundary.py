@@ -78,7 +78,7 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     wp = w + 2
     padded = np.zeros((h + 2, wp), dtype=np.uint8)
     padded[1:-1, 1:-1] = arr.astype(bool, copy=False)
-    pix = padded.tobytes()
+    pix = memoryview(padded.reshape(-1))  # indexing gives ints, as bytes would, without a copy
 
     shells: list[tuple[list[tuple[int, int]], int]] = []  # (loop, a black point of its component)
     holes: list[tuple[list[tuple[int, int]], int]] = []
