@@ -74,46 +74,45 @@ def export_svg(
     return svg.write(path)
 
 
-def skeleton_json_document(document) -> dict:
+def skeleton_json_document(document, *, prune_eps: float | None = 1.5) -> dict:
     """The document of ``medialedit skeleton --json`` for the current figure, as a JSON-ready dict:
     ``{"image": {"width", "height"}, "figure": {"components", "holes", "area", "perimeter", "rings"},
     "skeleton": {"nodes": [{"x", "y", "r", "degree"}], "edges": [{"u", "v", "points": [[x, y, r], ...]}]},
-    "operations": [...]}`` (the full skeleton; each edge's points run from node u to node v)."""
+    "pruned": {...}, "operations": [...]}``: the full skeleton (each edge's points run from node u to node
+    v), the pruned one with ``prune_eps`` (left out when ``None``), and the rotations that led here."""
     import shapely
 
+    # the skeleton command's own builders, so that both documents stay one format
+    from medialedit.cli.common import ring_coords
+    from medialedit.cli.skeleton import skeleton_json
     from medialedit.core.figure import figure_rings
+    from medialedit.core.prune import prune
 
     skeleton = document.skeleton
     figure = document.figure
     w, h = document.size
     parts = list(shapely.get_parts(figure))
-    nodes = np.asarray(skeleton.nodes)
-    edges = []
-    for e, (u, v) in enumerate(np.asarray(skeleton.edge_nodes)):
-        edges.append({"u": int(u), "v": int(v), "points": np.asarray(skeleton.edge_points(e)).tolist()})
-    return {
+    out = {
         "image": {"width": w, "height": h},
         "figure": {
             "components": len(parts),
             "holes": sum(len(p.interiors) for p in parts),
             "area": float(figure.area),
             "perimeter": float(figure.length),
-            "rings": [ring.tolist() for ring in figure_rings(figure)],
+            "rings": ring_coords(figure_rings(figure)),
         },
-        "skeleton": {
-            "nodes": [
-                {"x": float(x), "y": float(y), "r": float(r), "degree": int(d)}
-                for (x, y), r, d in zip(nodes, skeleton.node_radius, skeleton.node_degree, strict=True)
-            ],
-            "edges": edges,
-        },
-        "operations": [op.as_dict() for op in document.operations],
+        "skeleton": skeleton_json(skeleton),
     }
+    if prune_eps is not None:
+        out["pruned"] = skeleton_json(skeleton, prune(skeleton, prune_eps))
+    out["operations"] = [op.as_dict() for op in document.operations]
+    return out
 
 
-def export_json(document, path: str | os.PathLike) -> Path:
+def export_json(document, path: str | os.PathLike, *, prune_eps: float | None = 1.5) -> Path:
     """Write the skeleton document (see :func:`skeleton_json_document`) of the current figure as JSON."""
-    return write_text_atomic(path, json.dumps(skeleton_json_document(document)) + "\n")
+    text = json.dumps(skeleton_json_document(document, prune_eps=prune_eps), allow_nan=False)
+    return write_text_atomic(path, text + "\n")
 
 
 def gif_frames(document, *, frames_per_rotation: int = 12, antialias: bool = True) -> list[np.ndarray]:
