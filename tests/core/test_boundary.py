@@ -17,6 +17,7 @@ from skimage import data
 
 from medialedit.core.boundary import trace_boundary
 from medialedit.core.errors import FigureError
+from medialedit.core.figure import normalize_figure
 from tests.core._masks import (
     centres,
     clean_mask,
@@ -136,6 +137,21 @@ def test_several_components_and_island():
     b = trace_boundary(SHAPES["several"])
     assert b.components == 4 and b.holes == 1
     assert b.figure.geom_type == "MultiPolygon"
+
+
+def test_holes_go_to_their_own_components():
+    """Two rings side by side, an island in the left ring's hole with a hole of its own: every hole must
+    sit in the polygon of the component around it."""
+    shape = (50, 90)
+    m = np.zeros(shape, bool)
+    for cx in (22, 66):
+        m |= ellipse_mask(shape, cx, 25, 19, 19) & ~ellipse_mask(shape, cx, 25, 13, 13)
+    m |= ellipse_mask(shape, 22, 25, 9, 9) & ~ellipse_mask(shape, 22, 25, 4, 4)
+    b = trace_boundary(m)
+    assert_separates(m, b)
+    assert b.components == 3 and b.holes == 3
+    assert sorted(len(p.interiors) for p in shapely.get_parts(b.figure)) == [1, 1, 1]
+    assert normalize_figure(b.figure).equals(b.figure)
 
 
 def test_horse_scaled_has_its_thin_hole():

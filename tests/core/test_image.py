@@ -150,6 +150,17 @@ def test_grey_alpha_mode(tmp_path):
     assert np.array_equal(figure_mask(image), shape_mask())
 
 
+def test_gif_transparency_is_alpha(tmp_path):
+    pal = np.where(shape_mask(), 1, 0).astype(np.uint8)
+    im = Image.fromarray(pal).convert("P")
+    im.putpalette([200, 200, 200, 200, 200, 200] + [0] * 762)  # the same grey for both indices
+    path = str(tmp_path / "t.gif")
+    im.save(path, transparency=0)
+    image = read_image(path)
+    assert image.has_alpha
+    assert np.array_equal(figure_mask(image), shape_mask())
+
+
 def test_opaque_alpha_is_ignored(tmp_path):
     rgba = np.dstack([grey_picture()] * 3 + [np.full((H, W), 255, np.uint8)])
     image = read_image(save(tmp_path / "opaque.png", rgba))
