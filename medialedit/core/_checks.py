@@ -71,12 +71,12 @@ def check_skeleton(sk) -> None:
     parts = list(shapely.get_parts(fig))
     edges_per = np.bincount(comps[u], minlength=comps.max() + 1)
     nodes_per = np.bincount(comps, minlength=comps.max() + 1)
-    # the component's widest circle centre picks its polygon
+    # the component's widest circle centre picks its part of the figure
     for c in range(comps.max() + 1):
         members = np.flatnonzero(comps == c)
         best = members[np.argmax(sk.node_radius[members])]
         x, y = sk.nodes[best]
-        holes = [len(p.interiors) for p in parts if p.intersects(shapely.Point(x, y))]
+        holes = [_loops(p) for p in parts if p.intersects(shapely.Point(x, y))]
         if not holes:
             _fail(f"component {c} lies in no part of the figure")
         cycles = edges_per[c] - nodes_per[c] + 1
@@ -84,3 +84,18 @@ def check_skeleton(sk) -> None:
             _fail(f"component {c} has {cycles} independent cycles but its part has {holes[0]} holes")
     if comps.max() + 1 != len(parts):
         _fail(f"{comps.max() + 1} skeleton components for {len(parts)} parts of the figure")
+
+
+def _loops(part) -> int:
+    """Holes of the part's interior: its rings grouped where they touch, minus one (a hole touching the exterior
+    at a point, or holes touching each other, make no separate loop)."""
+    rings = [part.exterior, *part.interiors]
+    if len(rings) == 1:
+        return 0
+    i, j = shapely.STRtree(rings).query(rings, predicate="intersects")
+    n = len(rings)
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    groups = connected_components(coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n)), directed=False)[0]
+    return int(groups) - 1

@@ -410,16 +410,17 @@ def build_skeleton(figure) -> Skeleton:
     sc = inp.scale
     sites = inp.sites()
     site_is_point = np.arange(len(sites)) >= inp.n
-    ch = chains(len(dg.vertices), dg.pieces)
+    vertices, dpieces = _split_boundary_vertices(dg.vertices, dg.pieces, dg.piece_sites, sites)
+    ch = chains(len(vertices), dpieces)
     order, flip = ch.piece_order, ch.piece_flip
     Q = len(order)
-    ends = dg.pieces[order]
+    ends = dpieces[order]
     ends = np.where(flip[:, None], ends[:, ::-1], ends)
     psites = dg.piece_sites[order]
     psites = np.where(flip[:, None], psites[:, ::-1], psites)  # (left, right) as seen from u to v
     curved = dg.curved[order]
-    p0 = dg.vertices[ends[:, 0]]
-    p1 = dg.vertices[ends[:, 1]]
+    p0 = vertices[ends[:, 0]]
+    p1 = vertices[ends[:, 1]]
 
     # samples of every piece, piece after piece: straight ones by their ends, arcs from focus and directrix
     counts = np.full(Q, 2, dtype=np.int64)
@@ -455,9 +456,9 @@ def build_skeleton(figure) -> Skeleton:
     points = np.column_stack([xy[keep], r[keep]]) / sc
     edge_offsets = np.append(piece_offsets[ch.edge_piece_offsets[:-1]], len(points))
 
-    edge_nodes = ch.edge_nodes
+    edge_nodes = ch.edge_nodes.copy()
     N = len(ch.node_vertex)
-    nodes = dg.vertices[ch.node_vertex] / sc
+    nodes = vertices[ch.node_vertex] / sc
     node_radius = np.zeros(N)
     node_radius[edge_nodes[:, 0]] = points[edge_offsets[:-1], 2]
     node_radius[edge_nodes[:, 1]] = points[edge_offsets[1:] - 1, 2]
@@ -478,3 +479,28 @@ def build_skeleton(figure) -> Skeleton:
     return Skeleton(
         figure=inp.figure, scale=sc, timings={"voronoi": t1 - t0, "graph": t2 - t1}, **arrays
     )
+
+
+
+def _split_boundary_vertices(vertices: np.ndarray, pieces: np.ndarray, piece_sites: np.ndarray, sites: np.ndarray):
+    """Give every piece end at a Voronoi vertex of radius 0 (a corner of the boundary) a vertex of its own.
+
+    Where corners of several rings or parts coincide (parts touching at a point, a hole touching the exterior),
+    the skeleton must not run through the corner: each piece ending there ends at its own end node.
+    """
+    Q = len(pieces)
+    inc_piece = np.concatenate([np.arange(Q), np.arange(Q)])
+    inc_end = np.concatenate([np.zeros(Q, dtype=np.int64), np.ones(Q, dtype=np.int64)])
+    inc_vertex = pieces[inc_piece, inc_end]
+    r = _point_segment_distance(vertices[inc_vertex], sites[piece_sites[inc_piece, 0]])
+    sel = np.flatnonzero(r == 0)
+    if not len(sel):
+        return vertices, pieces
+    sel = sel[np.argsort(inc_vertex[sel], kind="stable")]
+    first = np.concatenate([[True], inc_vertex[sel][1:] != inc_vertex[sel][:-1]])
+    extra = sel[~first]
+    if not len(extra):
+        return vertices, pieces
+    pieces = pieces.copy()
+    pieces[inc_piece[extra], inc_end[extra]] = len(vertices) + np.arange(len(extra))
+    return np.vstack([vertices, vertices[inc_vertex[extra]]]), pieces

@@ -225,7 +225,7 @@ def prepare_input(figure) -> SegmentInput:
     integer = bool(np.all(coords == np.rint(coords)))
     if integer and np.abs(coords).max(initial=0) <= MAX_SCALED and all(p.is_valid for p in polys):
         try:
-            prepared = _from_integer_polygons(polys, 1.0)
+            prepared = _split_at_touches(_from_integer_polygons(polys, 1.0))
             if not segment_problems(*prepared.segments()):
                 return prepared
         except FigureError:
@@ -242,7 +242,7 @@ def prepare_input(figure) -> SegmentInput:
     if not geom.is_valid:
         geom = shapely.make_valid(geom)
     geom = shapely.set_precision(geom, 1.0)  # rounds to the grid and keeps the result valid
-    prepared = _from_integer_polygons(_polygons(geom), scale)
+    prepared = _split_at_touches(_from_integer_polygons(_polygons(geom), scale))
     problems = segment_problems(*prepared.segments())
     if problems:
         raise SkeletonError(f"the figure's outline is broken even after repair ({problems[0]})")
@@ -263,6 +263,59 @@ def _strictly_inside(ax, ay, bx, by, px, py, o) -> np.ndarray:
     d1 = (px - ax) * (bx - ax) + (py - ay) * (by - ay)
     d2 = (px - bx) * (ax - bx) + (py - by) * (ay - by)
     return (o == 0) & (d1 > 0) & (d2 > 0)
+
+
+def _pair_orientations(a: np.ndarray, b: np.ndarray):
+    """Candidate pairs (i < j) of segments with overlapping bounding boxes and their four orientations."""
+    boxes = shapely.box(
+        np.minimum(a[:, 0], b[:, 0]), np.minimum(a[:, 1], b[:, 1]),
+        np.maximum(a[:, 0], b[:, 0]), np.maximum(a[:, 1], b[:, 1]),
+    )
+    i, j = shapely.STRtree(boxes).query(boxes)
+    keep = i < j
+    i, j = i[keep], j[keep]
+    ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
+    cx, cy, dx, dy = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
+    o1 = _orient(ax, ay, bx, by, cx, cy)
+    o2 = _orient(ax, ay, bx, by, dx, dy)
+    o3 = _orient(cx, cy, dx, dy, ax, ay)
+    o4 = _orient(cx, cy, dx, dy, bx, by)
+    return i, j, o1, o2, o3, o4
+
+
+def _split_at_touches(inp: SegmentInput) -> SegmentInput:
+    """Split sides where a vertex of another ring touches them (a hole touching the exterior at one point, as
+    valid polygons allow): Boost wants segments to meet at shared endpoints only. The figure is unchanged."""
+    a, b = inp.segments()
+    i, j, o1, o2, o3, o4 = _pair_orientations(a, b)
+    seg, pts = [], []
+    for s_idx, o, p in (
+        (i, o1, a[j]), (i, o2, b[j]), (j, o3, a[i]), (j, o4, b[i])
+    ):
+        inside = _strictly_inside(a[s_idx, 0], a[s_idx, 1], b[s_idx, 0], b[s_idx, 1], p[:, 0], p[:, 1], o)
+        seg.append(s_idx[inside])
+        pts.append(p[inside])
+    seg = np.concatenate(seg)
+    if not len(seg):
+        return inp
+    pts = np.concatenate(pts)
+    key, first = np.unique(np.column_stack([seg, pts]), axis=0, return_index=True)
+    seg, pts = seg[first], pts[first]
+    d = b[seg] - a[seg]
+    t = ((pts - a[seg]) * d).sum(axis=1) / (d * d).sum(axis=1)
+    n = inp.n
+    order_key = np.concatenate([np.arange(n), seg])
+    order_t = np.concatenate([np.full(n, -1.0), t])
+    order = np.lexsort((order_t, order_key))
+    verts = np.concatenate([inp.vertices, pts])[order]
+    ring = np.concatenate([inp.ring, inp.ring[seg]])[order]
+    polygon = np.concatenate([inp.polygon, inp.polygon[seg]])[order]
+    idx = np.arange(len(verts))
+    ring_start = np.concatenate([[True], ring[1:] != ring[:-1]])
+    ring_end = np.concatenate([ring[1:] != ring[:-1], [True]])
+    starts = np.maximum.accumulate(np.where(ring_start, idx, 0))
+    nxt = np.where(ring_end, starts, idx + 1)
+    return SegmentInput(figure=inp.figure, scale=inp.scale, vertices=verts, next=nxt, ring=ring, polygon=polygon)
 
 
 def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5) -> list[str]:
@@ -296,20 +349,9 @@ def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5) -> list[st
         problems.append(f"duplicate segment ({a[i, 0]}, {a[i, 1]})-({b[i, 0]}, {b[i, 1]})")
     if problems:
         return problems[:limit]
-    # candidate pairs: overlapping bounding boxes
-    boxes = shapely.box(
-        np.minimum(a[:, 0], b[:, 0]), np.minimum(a[:, 1], b[:, 1]),
-        np.maximum(a[:, 0], b[:, 0]), np.maximum(a[:, 1], b[:, 1]),
-    )
-    i, j = shapely.STRtree(boxes).query(boxes)
-    keep = i < j
-    i, j = i[keep], j[keep]
+    i, j, o1, o2, o3, o4 = _pair_orientations(a, b)
     ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
     cx, cy, dx, dy = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
-    o1 = _orient(ax, ay, bx, by, cx, cy)
-    o2 = _orient(ax, ay, bx, by, dx, dy)
-    o3 = _orient(cx, cy, dx, dy, ax, ay)
-    o4 = _orient(cx, cy, dx, dy, bx, by)
     crossing = (o1 * o2 < 0) & (o3 * o4 < 0)
     inside = (
         _strictly_inside(ax, ay, bx, by, cx, cy, o1)
