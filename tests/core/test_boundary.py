@@ -65,6 +65,22 @@ def assert_well_formed(b) -> None:
     assert shapely.equals(shapely.orient_polygons(fig), fig)
 
 
+def assert_taut(mask: np.ndarray, b) -> None:
+    """Local minimality: the polygon bends only around a point of the right colour, i.e. it turns towards
+    the figure (convex) only at figure pixel centres and away from it (concave) only at background centres
+    (those outside the image count as background). With separation, this makes it the shortest polygon
+    in its corridor."""
+    padded = np.pad(mask, 1)
+    for part in shapely.get_parts(b.figure):
+        for ring in [part.exterior, *part.interiors]:  # the figure lies on the left of each ring
+            pts = np.asarray(ring.coords)[:-1].astype(int)
+            d0 = pts - np.roll(pts, 1, axis=0)
+            d1 = np.roll(pts, -1, axis=0) - pts
+            turn = d0[:, 0] * d1[:, 1] - d0[:, 1] * d1[:, 0]
+            black = padded[pts[:, 1] + 1, pts[:, 0] + 1]
+            assert np.all(black[turn > 0]) and not np.any(black[turn < 0])
+
+
 def hull_vertices(mask: np.ndarray) -> set[tuple[int, int]]:
     pts = np.argwhere(mask)[:, ::-1]
     return {tuple(p) for p in pts[ConvexHull(pts).vertices].tolist()}
@@ -111,6 +127,7 @@ def test_separation_and_form_on_shapes(name):
     b = trace_boundary(mask)
     assert_separates(mask, b)
     assert_well_formed(b)
+    assert_taut(mask, b)
 
 
 @pytest.mark.parametrize("name", sorted(n for n in SHAPES if n != "blobs" and n != "horse"))
@@ -316,6 +333,7 @@ def test_property_separation_on_any_mask(mask):
         return
     assert_separates(mask, b)
     assert_well_formed(b)
+    assert_taut(mask, b)
     assert b.figure.length <= contour_length(mask) + 1e-9
 
 
