@@ -226,3 +226,31 @@ def test_nearest_point_is_the_true_nearest():
         assert p.distance >= best - 0.01  # and a real point of the skeleton (within the sampling step)
         assert p.distance == pytest.approx(np.hypot(p.x - x, p.y - y))
         assert p.r == pytest.approx(shapely.distance(fig.boundary, shapely.Point(p.x, p.y)), rel=1e-6, abs=1e-9)
+
+
+@pytest.mark.parametrize(
+    "fig, components, cycles",
+    [
+        # two squares touching at a corner: two parts, the skeleton does not run through the corner
+        (shapely.MultiPolygon([shapely.box(0, 0, 10, 10), shapely.box(10, 10, 20, 20)]), 2, 0),
+        # a hole touching the exterior at one point: the interior has no loop around it
+        (shapely.Polygon([(0, 0), (20, 0), (20, 20), (0, 20)], [[(0, 10), (10, 5), (10, 15)]]), 1, 0),
+        # two holes touching each other: one loop around both
+        (shapely.Polygon([(0, 0), (30, 0), (30, 20), (0, 20)],
+                         [[(5, 5), (15, 10), (5, 15)], [(15, 10), (25, 5), (25, 15)]]), 1, 1),
+        # the same, off the integer grid (scaled path)
+        (shapely.Polygon([(0.5, 0), (20, 0), (20, 20), (0.5, 20)], [[(0.5, 10), (10, 5), (10, 15)]]), 1, 0),
+    ],
+)
+def test_touching_rings(fig, components, cycles):
+    from medialedit.core.reconstruct import reconstruct
+
+    assert fig.is_valid
+    sk = build_skeleton(fig)
+    sk.check()
+    assert len(np.unique(sk.components())) == components
+    assert sk.cycle_count() == cycles
+    assert np.all(sk.node_degree[sk.node_radius == 0] == 1)
+    _radius_ok(sk, sk.figure)
+    rec = reconstruct(sk)
+    assert rec.intersection(fig).area / rec.union(fig).area > 0.999

@@ -156,3 +156,14 @@ def test_diagram_vertices_are_equidistant_and_inside():
     mixed = (seg < n) & (pt >= n)
     own = (pt[mixed] - n == seg[mixed]) | (pt[mixed] - n == dg.input.next[seg[mixed]])
     assert not own.any()
+
+
+def test_a_hole_touching_the_exterior_splits_the_side():
+    fig = shapely.Polygon([(0, 0), (20, 0), (20, 20), (0, 20)], [[(0, 10), (10, 5), (10, 15)]])
+    inp = prepare_input(fig)
+    a, b = inp.segments()
+    assert segment_problems(a, b) == []
+    # the exterior's left side is cut at (0, 10), where the hole touches it
+    assert inp.n == 3 + 5
+    assert sum(1 for p in inp.vertices.tolist() if p == [0, 10]) == 2
+    assert shapely.equals(inp.figure, fig)
