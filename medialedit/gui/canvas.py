@@ -50,6 +50,9 @@ class Canvas(QGraphicsView):
         self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
         self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
         self.setBackgroundBrush(QBrush(QColor(96, 96, 100)))
+        # no scroll bars (pan with the middle button or space + drag): the view never jumps when one would appear
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.setMouseTracking(True)
         self.viewport().setMouseTracking(True)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
@@ -85,6 +88,7 @@ class Canvas(QGraphicsView):
         self._dragging = False
         self._panning: QPointF | None = None
         self._space = False
+        self._last: tuple[float, float] | None = None  # the cursor during a drag (image coordinates)
 
         model.document_changed.connect(self._on_document)
         model.image_changed.connect(self._on_image)
@@ -234,6 +238,7 @@ class Canvas(QGraphicsView):
                 self._dragging = True
         if self._dragging:
             snap = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
+            self._last = (x, y)
             try:
                 m.drag_to(x, y, snap=snap)
             except Exception:  # noqa: BLE001 - a frame the core cannot make: keep showing the last one
@@ -295,7 +300,9 @@ class Canvas(QGraphicsView):
     def keyPressEvent(self, event: QKeyEvent) -> None:
         key = event.key()
         m = self.model
-        if key == Qt.Key.Key_Space and not event.isAutoRepeat():
+        if key == Qt.Key.Key_Shift and self._dragging and self._last is not None:
+            self._redrag(snap=True)  # snap at once, without waiting for the mouse to move
+        elif key == Qt.Key.Key_Space and not event.isAutoRepeat():
             self._space = True
             self.viewport().setCursor(Qt.CursorShape.OpenHandCursor)
         elif key == Qt.Key.Key_Escape:
@@ -316,7 +323,17 @@ class Canvas(QGraphicsView):
             return
         event.accept()
 
+    def _redrag(self, *, snap: bool) -> None:
+        try:
+            self.model.drag_to(*self._last, snap=snap)
+        except Exception:  # noqa: BLE001 - keep the last frame
+            pass
+
     def keyReleaseEvent(self, event: QKeyEvent) -> None:
+        if event.key() == Qt.Key.Key_Shift and self._dragging and self._last is not None:
+            self._redrag(snap=False)
+            event.accept()
+            return
         if event.key() == Qt.Key.Key_Space and not event.isAutoRepeat():
             self._space = False
             self._panning = None

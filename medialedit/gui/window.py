@@ -101,6 +101,9 @@ class MainWindow(ActionsMixin, QMainWindow):
         self.busy_bar = QProgressBar()
         self.busy_bar.setRange(0, 0)  # indeterminate: a busy indicator
         self.busy_bar.setMaximumWidth(140)
+        policy = self.busy_bar.sizePolicy()
+        policy.setRetainSizeWhenHidden(True)  # the canvas must not jump when the indicator shows
+        self.busy_bar.setSizePolicy(policy)
         self.busy_bar.setVisible(False)
         bar.addPermanentWidget(self.busy_bar)
         bar.addPermanentWidget(self.coord_label)

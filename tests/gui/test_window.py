@@ -77,9 +77,10 @@ def pick_and_drag(qtbot, window):
     qtbot.mouseClick(canvas.viewport(), left(), pos=click)
     assert window.model.selection is not None
     start, end = view_point(canvas, *TIP), view_point(canvas, *AWAY)
+    cxy, s0, s1 = scene_point(canvas, click), scene_point(canvas, start), scene_point(canvas, end)
     drag(qtbot, canvas, start, end)
     wait_idle(qtbot, window)
-    cxy, s0, s1 = scene_point(canvas, click), scene_point(canvas, start), scene_point(canvas, end)
+    assert scene_point(canvas, click) == cxy  # the view did not move while the job ran
     centre = window.model.document.steps[-1].cut.centre
     return Rotation(*cxy, *s0, expected_angle(centre, s0, s1))
 
@@ -153,6 +154,12 @@ def test_escape_cancels_and_shift_snaps(qtbot, window, t_png):
     send_move(vp, end, Qt.KeyboardModifier.ShiftModifier)
     angle = window.model.preview.angle
     assert angle % 15.0 == pytest.approx(0.0) and angle != 0.0
+    # releasing Shift follows the mouse exactly again; pressing it snaps at once
+    qtbot.keyRelease(canvas, Qt.Key.Key_Shift)
+    free = window.model.preview.angle
+    assert free % 15.0 != pytest.approx(0.0) and abs(free - angle) <= 7.5
+    qtbot.keyPress(canvas, Qt.Key.Key_Shift, Qt.KeyboardModifier.ShiftModifier)
+    assert window.model.preview.angle == angle
     qtbot.mouseRelease(vp, left(), Qt.KeyboardModifier.ShiftModifier, end)
     wait_idle(qtbot, window)
     assert doc.operations[-1].angle % 15.0 == pytest.approx(0.0)
