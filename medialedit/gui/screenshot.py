@@ -104,7 +104,8 @@ def main(argv: list[str] | None = None) -> int:
         app.processEvents()
         if k == steps // 2:
             _save(window, out / f"{args.prefix}-drag.png")
-    QTest.mouseRelease(vp, left, none, at(x, y))
+    QTest.keyPress(canvas, Qt.Key.Key_Shift, Qt.KeyboardModifier.ShiftModifier)  # snap to a round angle
+    QTest.mouseRelease(vp, left, Qt.KeyboardModifier.ShiftModifier, at(x, y))
     _wait(app, window)
     QTest.mouseMove(vp, at(x + 40, y))
     app.processEvents()
