@@ -254,9 +254,10 @@ class Cut:
         united once when the cut is made). Valid but not normalized; see :func:`rotate_fragment`.
         """
         a = reduce_angle(check_angle(angle_deg))
-        if a == 0.0:
-            return shapely.union(self._base, self.moving)
-        return shapely.union(self._base, rotate_geometry(self.moving, self.centre, a))
+        moved = self.moving if a == 0.0 else rotate_geometry(self.moving, self.centre, a)
+        out = shapely.union(self._base, moved)
+        # an overlay may add stray lines where parts touch; the figure is the polygons
+        return out if out.geom_type in ("Polygon", "MultiPolygon") else _polygonal(out)
 
     def result(self, angle_deg: float) -> Figure:
         """The new figure after turning by ``angle_deg``: :meth:`figure_at`, made a clean figure."""

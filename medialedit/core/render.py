@@ -156,7 +156,13 @@ def _in_bounds(pts: np.ndarray, bounds: tuple[float, float, float, float]) -> np
 
 
 def figure_raster(figure: BaseGeometry, shape: tuple[int, int]) -> np.ndarray:
-    """(H, W) bool: pixel centres (x = column, y = row) in the closed figure."""
+    """(H, W) bool: pixel centres (x = column, y = row) in the closed figure.
+
+    A scanline fill (Pillow) classifies the pixels; those within 2 px of the outline, where a fill rule may
+    differ from the exact predicate, are tested exactly with shapely.
+    """
+    from PIL import Image, ImageDraw
+
     h, w = shape
     out = np.zeros((h, w), dtype=bool)
     if figure.is_empty:
@@ -166,9 +172,26 @@ def figure_raster(figure: BaseGeometry, shape: tuple[int, int]) -> np.ndarray:
     x1, y1 = min(w - 1, math.floor(maxx)), min(h - 1, math.floor(maxy))
     if x1 < x0 or y1 < y0:
         return out
-    shapely.prepare(figure)
-    xs, ys = np.meshgrid(np.arange(x0, x1 + 1, dtype=float), np.arange(y0, y1 + 1, dtype=float))
-    out[y0 : y1 + 1, x0 : x1 + 1] = shapely.intersects_xy(figure, xs, ys)
+    bw, bh = x1 - x0 + 1, y1 - y0 + 1
+    fill = Image.new("1", (bw, bh), 0)
+    edge = Image.new("1", (bw, bh), 0)
+    df, de = ImageDraw.Draw(fill), ImageDraw.Draw(edge)
+    # parts surrounding others through their holes are larger: draw them first, islands after
+    parts = [q for p in shapely.get_parts(figure) for q in shapely.get_parts(p) if q.geom_type == "Polygon"]
+    for part in sorted(parts, key=lambda p: -p.area):
+        rings = [part.exterior, *part.interiors]
+        for k, ring in enumerate(rings):
+            xy = np.asarray(ring.coords) - (x0, y0)
+            pts = [tuple(p) for p in xy.tolist()]
+            df.polygon(pts, fill=1 if k == 0 else 0)
+            de.line(pts, fill=1, width=5)
+    inside = np.asarray(fill, dtype=bool).copy()
+    band = np.asarray(edge, dtype=bool)
+    rows, cols = np.nonzero(band)
+    if rows.size:
+        shapely.prepare(figure)
+        inside[rows, cols] = shapely.intersects_xy(figure, cols + float(x0), rows + float(y0))
+    out[y0 : y1 + 1, x0 : x1 + 1] = inside
     return out
 
 
@@ -256,7 +279,7 @@ def _background(document, background: str) -> np.ndarray:
 
 def bilinear(rgba: np.ndarray, pts: np.ndarray) -> np.ndarray:
     """Sample (H, W, 4) uint8 straight-alpha at points (M, 2) (x, y), bilinear on premultiplied colour,
-    clamped at the image border; returns (M, 4) uint8."""
+    clamped at the image border; returns (M, 4) uint8. Only the four neighbours of each point are read."""
     h, w = rgba.shape[:2]
     x = np.clip(pts[:, 0], 0.0, w - 1.0)
     y = np.clip(pts[:, 1], 0.0, h - 1.0)
@@ -264,17 +287,15 @@ def bilinear(rgba: np.ndarray, pts: np.ndarray) -> np.ndarray:
     y0 = np.minimum(np.floor(y).astype(np.intp), max(h - 2, 0))
     x1, y1 = np.minimum(x0 + 1, w - 1), np.minimum(y0 + 1, h - 1)
     fx, fy = (x - x0)[:, None], (y - y0)[:, None]
-    img = rgba.astype(np.float64)
-    alpha = img[..., 3:4] / 255.0
-    pre = np.concatenate([img[..., :3] * alpha, img[..., 3:4]], axis=-1)
-    v = (
-        pre[y0, x0] * (1 - fx) * (1 - fy)
-        + pre[y0, x1] * fx * (1 - fy)
-        + pre[y1, x0] * (1 - fx) * fy
-        + pre[y1, x1] * fx * fy
-    )
-    a = v[:, 3:4]
-    rgb = np.divide(v[:, :3] * 255.0, a, out=np.zeros_like(v[:, :3]), where=a > 1e-9)
+    acc = np.zeros((len(pts), 4))
+    for yy, xx, wgt in ((y0, x0, (1 - fx) * (1 - fy)), (y0, x1, fx * (1 - fy)), (y1, x0, (1 - fx) * fy),
+                        (y1, x1, fx * fy)):
+        px = rgba[yy, xx].astype(np.float64)
+        a = px[:, 3:4]
+        acc[:, :3] += px[:, :3] * (a * wgt)
+        acc[:, 3:4] += a * wgt
+    a = acc[:, 3:4]
+    rgb = np.divide(acc[:, :3], a, out=np.zeros_like(acc[:, :3]), where=a > 1e-9)
     out = np.concatenate([rgb, a], axis=1)
     return np.clip(out + 0.5, 0, 255).astype(np.uint8)
 
@@ -311,8 +332,11 @@ def render_figure(
     shown = inside if cov is None else cov > 0
     rows, cols = np.nonzero(shown)
     pts = np.column_stack([cols, rows]).astype(float)
-    src, _ = map_back(pts, motions)
-    colours = bilinear(np.asarray(document.source.rgba), src)
+    src, untouched = map_back(pts, motions)
+    rgba = np.asarray(document.source.rgba)
+    colours = np.empty((len(pts), 4), dtype=np.uint8)
+    colours[untouched] = rgba[rows[untouched], cols[untouched]]  # exact: no interpolation where nothing moved
+    colours[~untouched] = bilinear(rgba, src[~untouched])
     if cov is None:
         out[rows, cols] = colours
         return out
