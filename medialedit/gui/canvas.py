@@ -231,8 +231,8 @@ class Canvas(QGraphicsView):
                     return
                 try:
                     m.begin_drag(start.x(), start.y())
-                except MedialEditError as err:
-                    self.failed.emit(str(err))
+                except Exception as err:  # noqa: BLE001 - a message, never a crash
+                    self.failed.emit(_message(err))
                     return
                 self._pressed = (start, pos)
                 self._dragging = True
@@ -246,7 +246,7 @@ class Canvas(QGraphicsView):
         elif self._pressed is None:
             try:
                 m.hover_at(x, y, self.tolerance())
-            except MedialEditError:
+            except Exception:  # noqa: BLE001 - nothing to highlight there
                 m.clear_hover()
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
@@ -271,8 +271,8 @@ class Canvas(QGraphicsView):
             return
         try:
             selection = self.model.click_at(pressed[0].x(), pressed[0].y(), self.tolerance())
-        except MedialEditError as err:
-            self.failed.emit(str(err))
+        except Exception as err:  # noqa: BLE001 - a message, never a crash
+            self.failed.emit(_message(err))
             return
         if selection is None:
             self.notice.emit("nothing under the cursor: click on the figure, near its skeleton, to pick a joint")
@@ -348,3 +348,10 @@ class Canvas(QGraphicsView):
             self.failed.emit("a polygon needs at least three vertices: click to add more, Escape discards")
             return
         self.polygon_closed.emit(self.model.draw_take())
+
+
+def _message(err: BaseException) -> str:
+    """One line for the user: the core's message, or the kind of an unexpected error."""
+    if isinstance(err, MedialEditError):
+        return " ".join(str(err).split()) or type(err).__name__
+    return f"internal error {type(err).__name__}: {' '.join(str(err).split())}"
