@@ -22,7 +22,9 @@ components) and fills pinholes (4-connected background components not touching t
 from __future__ import annotations
 
 import os
+import struct
 import warnings
+import zlib
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -159,6 +161,8 @@ def read_image(path: str | os.PathLike, *, max_pixels: int | None = MAX_PIXELS) 
         # better message); Pillow's own decompression-bomb check would fire first, so it is off meanwhile.
         Image.MAX_IMAGE_PIXELS = None
         with warnings.catch_warnings():
+            # Pillow's complaints about damaged metadata would print beside our one-line message.
+            warnings.simplefilter("ignore")
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             with Image.open(name) as im:
                 w, h = im.size
@@ -182,7 +186,8 @@ def read_image(path: str | os.PathLike, *, max_pixels: int | None = MAX_PIXELS) 
         raise ImageError(f"{name}: not an image file Pillow can read") from None
     except MemoryError:
         raise ImageError(f"{name}: not enough memory to decode the image") from None
-    except (OSError, SyntaxError, ValueError, EOFError, IndexError, KeyError, TypeError) as err:
+    except (OSError, SyntaxError, ValueError, EOFError, IndexError, KeyError, TypeError, ZeroDivisionError,
+            zlib.error, struct.error) as err:
         detail = " ".join(str(err).split()) or type(err).__name__
         raise ImageError(f"{name}: cannot read the image ({detail})") from None
     finally:

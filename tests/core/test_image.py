@@ -10,6 +10,8 @@ import zlib
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 from PIL import Image
 
 from medialedit.core.errors import ImageError
@@ -333,3 +335,40 @@ def test_from_array_kinds():
     assert np.array_equal(figure_mask(SourceImage.from_array(rgb)), m)
     with pytest.raises(ImageError):
         SourceImage.from_array(np.zeros((3, 3, 7)))
+
+
+# ---------------------------------------------------------------------------------------------- fuzzing
+
+
+def _fixture_bytes(ext: str) -> bytes:
+    import io
+
+    rng = np.random.default_rng(1)
+    im = Image.fromarray(rng.integers(0, 255, (12, 16, 3), dtype=np.uint8))
+    if ext == "gif":
+        im = im.convert("P")
+    buf = io.BytesIO()
+    im.save(buf, format={"jpg": "JPEG", "tif": "TIFF"}.get(ext, ext.upper()))
+    return buf.getvalue()
+
+
+@pytest.mark.parametrize("ext", ["png", "jpg", "gif", "bmp", "tif"])
+@given(data=st.data())
+def test_damaged_files_read_or_refuse_cleanly(tmp_path_factory, ext, data):
+    """Any damage to a file: either it still decodes to a consistent image, or ImageError, never
+    another exception."""
+    raw = bytearray(_fixture_bytes(ext))
+    edits = data.draw(st.lists(st.tuples(st.integers(0, len(raw) - 1), st.integers(0, 255)), max_size=6))
+    for pos, value in edits:
+        raw[pos] = value
+    cut = data.draw(st.integers(0, len(raw)))
+    path = tmp_path_factory.mktemp("fuzz") / f"x.{ext}"
+    path.write_bytes(bytes(raw[:cut]))
+    try:
+        image = read_image(path, max_pixels=10_000)
+    except ImageError as err:
+        assert "\n" not in str(err)
+        return
+    assert image.rgba.shape == (image.height, image.width, 4)
+    assert image.values.shape[:2] == (image.height, image.width)
+    assert np.all((image.values >= 0) & (image.values <= 1))
