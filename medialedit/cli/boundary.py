@@ -10,6 +10,7 @@ the image.
 from __future__ import annotations
 
 import argparse
+import contextlib
 
 from medialedit.cli.common import Timer, add_mask_options, load_figure, print_dropped, ring_coords, write_json
 from medialedit.core.figure import figure_rings
@@ -35,7 +36,11 @@ def run(args: argparse.Namespace) -> int:
     source, _mask, boundary = load_figure(args, timer=timer)
     figure = boundary.figure
     rings = figure_rings(figure)
-    with timer.stage("write"):
+    if args.json or args.svg:
+        timer_stage = timer.stage("write")
+    else:
+        timer_stage = contextlib.nullcontext()
+    with timer_stage:
         if args.json:
             write_json(
                 args.json,

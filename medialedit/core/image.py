@@ -196,18 +196,17 @@ def read_image(path: str | os.PathLike, *, max_pixels: int | None = MAX_PIXELS) 
 
 def _decode(im, path: str, mode: str) -> SourceImage:
     """A loaded PIL image as a SourceImage, keeping 16-bit precision in ``values``."""
-    if mode in ("I;16", "I;16L", "I;16B", "I;16N", "I", "F") or (mode.startswith("I;16") and mode != "I;16S"):
+    if mode in ("I", "F") or mode.startswith("I;16"):
         raw = np.asarray(im).astype(np.float64)
-        if mode == "F" or mode == "I":
-            lo, hi = float(raw.min()), float(raw.max())
-            if mode == "I" and lo >= 0 and hi <= 65535:
-                values = raw / (255.0 if hi <= 255 else 65535.0)
-            elif mode == "F" and lo >= 0 and hi <= 1:
-                values = raw
-            else:
-                values = (raw - lo) / (hi - lo) if hi > lo else np.zeros_like(raw)
-        else:
+        lo, hi = float(raw.min()), float(raw.max())
+        if mode.startswith("I;16") and lo >= 0:
             values = raw / 65535.0
+        elif mode == "I" and lo >= 0 and hi <= 65535:
+            values = raw / (255.0 if hi <= 255 else 65535.0)  # 8- or 16-bit data in a 32-bit container
+        elif mode == "F" and lo >= 0 and hi <= 1:
+            values = raw
+        else:  # signed or unbounded data: stretch to [0, 1]
+            values = (raw - lo) / (hi - lo) if hi > lo else np.zeros_like(raw)
         grey = np.round(values * 255.0).astype(np.uint8)
         rgba = np.dstack([grey, grey, grey, np.full_like(grey, 255)])
         return SourceImage(rgba=rgba, values=values, path=path, mode=mode, has_alpha=False)

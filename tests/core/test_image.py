@@ -79,6 +79,20 @@ def test_sixteen_bit_precision_is_kept(tmp_path, ext):
     assert np.array_equal(figure_mask(image), shape_mask())
 
 
+def test_float_and_32_bit_tiff(tmp_path):
+    f = np.where(shape_mask(), 0.25, 0.75).astype(np.float32)
+    f[0, 0] = 0.7500001  # float precision is kept
+    image = read_image(save(tmp_path / "f.tif", f))
+    assert image.mode == "F"
+    assert np.array_equal(image.values, f.astype(np.float64))
+    assert np.array_equal(figure_mask(image), shape_mask())
+    i32 = np.where(shape_mask(), 1000, 50000).astype(np.int32)
+    image = read_image(save(tmp_path / "i.tif", i32))
+    assert image.mode.startswith("I")
+    assert np.array_equal(np.round(image.values * 65535), i32)
+    assert np.array_equal(figure_mask(image), shape_mask())
+
+
 @pytest.mark.parametrize("mode", ["L", "RGB", "CMYK"])
 def test_jpeg(tmp_path, mode):
     path = save(tmp_path / f"j_{mode}.jpg", grey_picture(0, 255), mode, quality=95)
