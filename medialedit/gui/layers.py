@@ -134,28 +134,39 @@ class SkeletonLayer(_Layer):
 
 
 class CirclesLayer(_Layer):
-    """Inscribed circles at the vertices of the pruned skeleton."""
+    """Inscribed circles of the pruned skeleton: at its vertices and at the samples of its edges, outlines only,
+    so that their envelope (the figure, method.md) shows."""
 
     def __init__(self, model: ViewerModel) -> None:
         super().__init__(model)
         self.circles = np.zeros((0, 3))
+        self.vertex_circles = np.zeros((0, 3))
 
     def rebuild(self) -> None:
         doc = self.model.document
         self.circles = np.zeros((0, 3))
+        self.vertex_circles = np.zeros((0, 3))
         if doc is not None:
             sk = doc.skeleton
             shown = self.model.shown_edges
             if len(shown) == len(sk.edge_nodes) and shown.any():
-                nodes = np.unique(np.asarray(sk.edge_nodes)[shown].ravel())
-                xyr = np.column_stack([np.asarray(sk.nodes)[nodes], np.asarray(sk.node_radius)[nodes]])
+                offsets = np.asarray(sk.edge_offsets)
+                points = np.asarray(sk.points)
+                rows = [points[offsets[e] : offsets[e + 1]] for e in np.flatnonzero(shown)]
+                xyr = np.vstack(rows)
                 self.circles = xyr[xyr[:, 2] > 0.5]
+                nodes = np.unique(np.asarray(sk.edge_nodes)[shown].ravel())
+                vxyr = np.column_stack([np.asarray(sk.nodes)[nodes], np.asarray(sk.node_radius)[nodes]])
+                self.vertex_circles = vxyr[vxyr[:, 2] > 0.5]
         self.update()
 
     def draw(self, painter: QPainter) -> None:
-        painter.setPen(cosmetic(QColor(40, 120, 220, 160), 1.0))
-        painter.setBrush(QBrush(QColor(40, 120, 220, 25)))
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.setPen(cosmetic(QColor(60, 150, 255, 70), 1.0))
         for x, y, r in self.circles.tolist():
+            painter.drawEllipse(QPointF(x, y), r, r)
+        painter.setPen(cosmetic(QColor(60, 150, 255, 200), 1.0))
+        for x, y, r in self.vertex_circles.tolist():
             painter.drawEllipse(QPointF(x, y), r, r)
 
 

@@ -35,7 +35,7 @@ from medialedit.gui.commands import DocumentCommand, RotateCommand, rotation_tex
 from medialedit.gui.jobs import JobRunner
 from medialedit.gui.menus import ActionsMixin
 from medialedit.gui.model import Mode, ViewerModel
-from medialedit.gui.panel import Panel
+from medialedit.gui.panel import EPS_STEPS_PER_PX, Panel
 
 APP_NAME = "medialedit"
 MAX_RECENT = 10
@@ -115,10 +115,23 @@ class MainWindow(ActionsMixin, QMainWindow):
         state = self.settings.value("window/state")
         if state is not None:
             self.restoreState(state)
+        for name in self.model.layers:
+            value = self.settings.value(f"layers/{name}")
+            if value is not None:
+                self.model.set_layer(name, str(value).lower() in ("true", "1"))
+        eps = self.settings.value("prune/eps")
+        if eps is not None:
+            try:
+                self.panel.eps_slider.setValue(int(round(float(eps) * EPS_STEPS_PER_PX)))
+            except (TypeError, ValueError):
+                pass  # a damaged settings file: keep the default
 
     def closeEvent(self, event) -> None:  # noqa: D102
         self.settings.setValue("window/geometry", self.saveGeometry())
         self.settings.setValue("window/state", self.saveState())
+        for name, visible in self.model.layers.items():
+            self.settings.setValue(f"layers/{name}", bool(visible))
+        self.settings.setValue("prune/eps", float(self.model.prune_eps))
         self.settings.sync()
         super().closeEvent(event)
 

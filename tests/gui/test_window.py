@@ -325,8 +325,19 @@ def test_recent_files_settings_and_drop(qtbot, window, t_png, tmp_path):
     window._fill_recent()
     titles = [a.text() for a in window.recent_menu.actions()]
     assert titles[:2] == [os.path.abspath(t_png), os.path.abspath(drop_target)]
+    window.model.set_layer("circles", True)
+    window.model.set_layer("outline", False)
+    window.panel.eps_slider.setValue(42)
     window.close()
     assert window.settings.value("window/geometry") is not None
+    # a new window with the same settings comes back with the same layers and pruning threshold
+    from medialedit.gui.window import MainWindow
+
+    again = MainWindow(window.settings)
+    qtbot.addWidget(again)
+    assert again.model.layers == window.model.layers and again.model.prune_eps == pytest.approx(4.2)
+    assert again.panel.layer_boxes["circles"].isChecked() and not again.layer_actions["outline"].isChecked()
+    assert again.recent_files()[0] == os.path.abspath(t_png)
 
 
 def test_zoom_pan_fit_and_layers(qtbot, window, t_png):
