@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon, box
 
@@ -191,13 +191,16 @@ def _rigidity_case(arm_half: int, arm_end: int, joint_x: float, angle: float):
 @settings(max_examples=15)
 @given(
     arm_half=st.integers(6, 14),
-    arm_len=st.integers(40, 70),
+    arm_len=st.integers(45, 80),
     joint_frac=st.floats(0.35, 0.65),
     angle=st.floats(-120.0, 120.0).filter(lambda a: abs(a) > 1.0),
 )
 def test_turned_arm_is_the_analytic_rotation(arm_half, arm_len, joint_frac, angle):
     arm_end = 100 + arm_len
     joint_x = 100 + round(joint_frac * arm_len)
+    # the vertex where the tip's corner branches meet lies arm_half px from the tip: keep clear of it, so that
+    # the joint is inside the axis and the turned part reaches beyond the disk's neighbourhood
+    assume(arm_end - joint_x >= 2.5 * arm_half)
     figure, new, o, r, turned = _rigidity_case(arm_half, arm_end, joint_x, angle)
     assert new.is_valid
     assert r == pytest.approx(arm_half, abs=1e-6)
@@ -211,6 +214,7 @@ def test_turned_arm_is_the_analytic_rotation(arm_half, arm_len, joint_frac, angl
     # compare away from the joint and outside the unmoved rest (where the two may overlap)
     away = (np.hypot(xs - o[0], ys - o[1]) > 1.6 * r) & ~raster(rest)
     got = raster(new) & (u >= 0) & away
+    assert (analytic & away).sum() > 30
     assert iou(got, analytic & away) >= 0.99
     # the rest, away from the disk and from both places of the arm, is unchanged pixel for pixel
     old_arm = (xs >= o[0]) & (np.abs(ys - 60) <= arm_half + 1)
@@ -311,3 +315,43 @@ def test_second_rotation_at_a_laid_back_disk_turns_the_limb(tee):
     cut = cut_fragment(sk1, joint)
     assert cut.moving.covers(Point(tip)) and not cut.moving.intersects(Point(40, 40))
     assert cut.moving.area == pytest.approx(40 * 20, rel=0.05)
+
+
+@st.composite
+def star_polygons(draw):
+    """Random star-shaped polygons with integer vertices (8 to 24 rays of radius 15 to 60 px)."""
+    n = draw(st.integers(8, 24))
+    radii = draw(st.lists(st.integers(15, 60), min_size=n, max_size=n))
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    pts = np.column_stack([100 + np.round(np.cos(t) * radii), 100 + np.round(np.sin(t) * radii)])
+    return figure_from_points(pts)
+
+
+@settings(max_examples=25)
+@given(figure=star_polygons(), pick=st.integers(0, 10_000), angle=st.floats(-170, 170))
+def test_cuts_of_random_polygons_tile_the_figure(figure, pick, angle):
+    sk = build_skeleton(figure)
+    pts = np.asarray(sk.points)
+    inner = np.flatnonzero(pts[:, 2] >= 1.0)
+    if inner.size == 0:
+        return
+    x, y = pts[inner[pick % inner.size], :2]
+    p = snap_joint(sk, x, y)
+    sides = sk.sides(p)
+    side = sides[pick % len(sides)]
+    try:
+        cut = cut_fragment(sk, Joint(p, side))
+    except DeformationError as err:
+        assert "radius" in str(err) or "cuts nothing" in str(err)
+        return
+    # the two pieces tile the figure, and the moving one holds the side's far end beyond the disk
+    assert cut.moving.intersection(cut.rest).area < 1e-6 * figure.area
+    assert cut.moving.union(cut.rest).symmetric_difference(figure).area < 1e-6 * figure.area
+    assert cut.moving.area > 0 and cut.rest.area >= 0
+    new = rotate_fragment(sk, Joint(p, side), angle)
+    assert new.is_valid
+    # the new figure holds the turned moving part and the disk, and nothing beyond them and the rest
+    turned = shapely.transform(cut.moving, lambda q: screen_rotate(q, (p.x, p.y), angle))
+    assert turned.difference(new).area < 1e-3 * turned.area + 1e-6
+    exact_disk = Point(p.x, p.y).buffer(p.r, quad_segs=256)
+    assert new.difference(shapely.union_all([cut.rest, turned, exact_disk])).area < 1e-3
