@@ -274,3 +274,36 @@ def test_disk_fraction_is_continuous_and_bounded():
     # the gap (270 -> 300 degrees) ramps linearly from 0 to 1
     gap = (theta > math.radians(271)) & (theta < math.radians(299))
     assert np.all(np.diff(f[gap]) > 0)
+
+
+def test_figure_raster_is_the_exact_closed_figure():
+    """The scanline fill with exact tests near the outline gives the same pixels as shapely on every pixel."""
+    ring = shapely.Polygon([(10.5, 10), (90, 12.25), (85, 90), (12, 80)], [[(30, 30), (60, 32), (50, 60)]])
+    island = shapely.Polygon([(40, 40), (48, 41), (44, 47)])  # inside the hole: drawn after its surroundings
+    bar = shapely.box(95, 5, 97, 95)  # its long sides run through pixel centres
+    figure = shapely.MultiPolygon([ring, island, bar])
+    ys, xs = np.mgrid[0:100, 0:120]
+    exact = shapely.intersects_xy(figure, xs.astype(float), ys.astype(float))
+    assert np.array_equal(rendering.figure_raster(figure, (100, 120)), exact)
+
+
+def test_ring_with_a_hole_renders_as_its_source(tmp_path):
+    img = np.full((120, 120), 255, np.uint8)
+    img[10:110, 10:110] = 0
+    img[35:85, 35:85] = 255
+    Image.fromarray(img).save(tmp_path / "ring.png")
+    out = render(EditDocument.from_image(tmp_path / "ring.png"))
+    assert np.array_equal(out[..., 0], img)
+
+
+def test_antialiased_colour_blends_only_the_outline(ramp_png):
+    path, img, mask = ramp_png
+    doc = EditDocument.from_image(path)
+    doc.apply(Rotation(150, 80, 195, 80, 30))
+    sharp, soft = render(doc), render(doc, antialias=True)
+    inside = rendering.figure_raster(doc.figure, (H, W))
+    deep = ndimage.binary_erosion(inside, iterations=2)
+    far = ~ndimage.binary_dilation(inside, iterations=2)
+    assert np.array_equal(sharp[deep], soft[deep]) and np.array_equal(sharp[far], soft[far])
+    edge = ~deep & ~far
+    assert np.any(sharp[edge] != soft[edge])
