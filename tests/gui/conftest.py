@@ -5,19 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from PIL import Image
-from PySide6.QtCore import QPoint, QPointF, QSettings, Qt
+from PySide6.QtCore import QSettings
 from PySide6.QtWidgets import QMessageBox
 
-# A T on a 260 x 160 canvas: a horizontal bar (rows 100..120, columns 30..230) and a stem going up from it
-# (columns 160..180, rows 40..100). Pixel centres at integers, black figure on white.
-T_SIZE = (260, 160)
-
-
-def t_mask() -> np.ndarray:
-    mask = np.zeros((T_SIZE[1], T_SIZE[0]), dtype=bool)
-    mask[100:121, 30:231] = True
-    mask[40:100, 160:181] = True
-    return mask
+from tests.gui._gui import BACKGROUND, BAR_COLOUR, STEM_COLOUR, t_mask
 
 
 @pytest.fixture
@@ -55,31 +46,6 @@ def window(qtbot, tmp_path, messages):
     qtbot.waitExposed(w)
     yield w
     qtbot.waitUntil(lambda: w.idle, timeout=30_000)
-
-
-def wait_idle(qtbot, window, timeout: int = 30_000) -> None:
-    """Wait until the window's jobs (opening, rotating, rendering, exporting) have finished."""
-    qtbot.waitUntil(lambda: window.idle, timeout=timeout)
-
-
-def view_point(canvas, x: float, y: float) -> QPoint:
-    """The viewport pixel showing the image point (x, y)."""
-    return canvas.mapFromScene(QPointF(x, y))
-
-
-def scene_point(canvas, p: QPoint) -> tuple[float, float]:
-    """The image point the canvas sees under viewport pixel ``p`` (what a click there means)."""
-    s = canvas.mapToScene(p)
-    return s.x(), s.y()
-
-
-def left() -> Qt.MouseButton:
-    return Qt.MouseButton.LeftButton
-
-
-STEM_COLOUR = (230, 200, 40)  # the T's stem (strongly unlike the background)
-BAR_COLOUR = (60, 70, 110)  # the T's bar (a little unlike it)
-BACKGROUND = (20, 30, 60)
 
 
 @pytest.fixture

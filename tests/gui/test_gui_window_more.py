@@ -12,8 +12,18 @@ from PySide6.QtWidgets import QApplication
 from medialedit.core.document import EditDocument
 from medialedit.core.geometry import rotate_points
 from medialedit.core.image import MaskOptions
-from tests.gui.conftest import BACKGROUND, STEM_COLOUR, left, view_point, wait_idle
-from tests.gui.test_window import JOINT, TIP, drag, open_and_wait, same_figure
+from tests.gui._gui import (
+    BACKGROUND,
+    JOINT,
+    STEM_COLOUR,
+    TIP,
+    drag,
+    left,
+    open_and_wait,
+    same_figure,
+    view_point,
+    wait_idle,
+)
 
 
 def rebuild(qtbot, window, threshold, invert):

@@ -22,16 +22,12 @@ from medialedit.core.geometry import rotate_points
 from medialedit.core.prune import prune
 from medialedit.core.skeleton import build_skeleton
 from medialedit.gui.model import LAYERS, Mode, ViewerModel, mouse_angle, snap_angle, wrap_angle
+from tests.gui._gui import same_figure
 
 # A T: a horizontal bar (y 100..120) with a stem going up (x 160..180, y 40..100).
 T_SHAPE = np.array([[30, 100], [160, 100], [160, 40], [180, 40], [180, 100], [230, 100], [230, 120], [30, 120]], float)
 STEM = (170.0, 70.0)  # a point on the stem's skeleton, inside an edge
 STEM_TIP = (170.0, 48.0)  # a point of the stem's fragment, above the joint
-
-
-def same_figure(a, b, tol: float = 1e-6) -> bool:
-    """Two figures cover the same region (symmetric difference of negligible area)."""
-    return shapely.symmetric_difference(a, b).area <= tol * max(a.area, 1.0)
 
 
 @pytest.fixture

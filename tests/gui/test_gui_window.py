@@ -21,15 +21,9 @@ from medialedit.core.document import EditDocument, Rotation
 from medialedit.core.figure import figure_from_points
 from medialedit.core.render import export_png, export_svg
 from medialedit.gui.model import Mode
-from tests.gui.conftest import left, scene_point, view_point, wait_idle
+from tests.gui._gui import JOINT, TIP, drag, left, open_and_wait, same_figure, scene_point, view_point, wait_idle
 
-JOINT = (170.0, 70.0)  # on the T's stem
-TIP = (170.0, 46.0)  # on the stem, beyond the joint
 AWAY = (205.0, 58.0)  # where the drag ends
-
-
-def same_figure(a, b, tol: float = 1e-6) -> bool:
-    return shapely.symmetric_difference(a, b).area <= tol * max(a.area, 1.0)
 
 
 def screen_angle(centre, p) -> float:
@@ -39,22 +33,6 @@ def screen_angle(centre, p) -> float:
 def expected_angle(centre, start, end) -> float:
     a = screen_angle(centre, end) - screen_angle(centre, start)
     return (a + 180.0) % 360.0 - 180.0
-
-
-def open_and_wait(qtbot, window, path) -> EditDocument:
-    window.open_path(path)
-    wait_idle(qtbot, window)
-    assert window.model.document is not None
-    return window.model.document
-
-
-def drag(qtbot, canvas, start: QPoint, end: QPoint, steps: int = 6, finish: bool = True) -> None:
-    vp = canvas.viewport()
-    qtbot.mousePress(vp, left(), pos=start)
-    for k in range(1, steps + 1):
-        qtbot.mouseMove(vp, start + (end - start) * (k / steps))
-    if finish:
-        qtbot.mouseRelease(vp, left(), pos=end)
 
 
 def send_move(widget, pos: QPoint, modifiers=Qt.KeyboardModifier.NoModifier) -> None:
