@@ -104,3 +104,34 @@ def clean_mask(small: np.ndarray, factor: int) -> np.ndarray:
     """A mask with no zero-width parts: ``small`` without checkerboards, upsampled by ``factor`` >= 2."""
     m = remove_checkerboards(np.asarray(small, dtype=bool))
     return np.repeat(np.repeat(m, factor, axis=0), factor, axis=1)
+
+
+def _collinear(pts: np.ndarray) -> bool:
+    return len(pts) < 3 or np.linalg.matrix_rank(pts - pts[0]) < 2
+
+
+def topology_oracle(mask: np.ndarray) -> tuple[int, int, int, int]:
+    """(components, holes, dropped, filled) that the minimal-perimeter figure of any mask must have:
+    8-connected figure components and 4-connected background components off the border, those whose
+    pixel centres all lie on one line (a pixel, a straight one-pixel line) having zero width, so that
+    they count as dropped (figure) or filled (background) pixels instead."""
+    labels, n = ndimage.label(mask, structure=EIGHT)
+    components = dropped = 0
+    for i in range(1, n + 1):
+        pts = np.argwhere(labels == i)
+        if _collinear(pts):
+            dropped += len(pts)
+        else:
+            components += 1
+    labels, n = ndimage.label(~mask)
+    border = set(np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]]).tolist())
+    holes = filled = 0
+    for i in range(1, n + 1):
+        if i in border:
+            continue
+        pts = np.argwhere(labels == i)
+        if _collinear(pts):
+            filled += len(pts)
+        else:
+            holes += 1
+    return components, holes, dropped, filled

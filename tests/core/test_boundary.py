@@ -27,6 +27,7 @@ from tests.core._masks import (
     holes4,
     letter_masks,
     rectangle_mask,
+    topology_oracle,
 )
 
 # ---------------------------------------------------------------------------------------------- helpers
@@ -140,14 +141,12 @@ def test_nothing_dropped_or_filled_on_plain_shapes(name):
 def test_topology_matches_labels(name):
     mask = SHAPES[name]
     b = trace_boundary(mask)
+    assert (b.components, b.holes, b.dropped_pixels, b.filled_pixels) == topology_oracle(mask)
     if name == "horse":
-        # The horse has a one-pixel-wide crack of background (a zero-width hole), which is filled.
-        assert b.filled_pixels > 0
-    assert b.components == components8(mask)
-    if b.filled_pixels == 0:
-        assert b.holes == holes4(mask)
+        # The horse has a one-pixel-wide straight crack of background (a zero-width hole): filled.
+        assert b.filled_pixels > 0 and b.holes == holes4(mask) - 1
     else:
-        assert b.holes < holes4(mask)
+        assert b.components == components8(mask) and b.holes == holes4(mask)
 
 
 def test_several_components_and_island():
@@ -335,6 +334,19 @@ def test_property_separation_on_any_mask(mask):
     assert_well_formed(b)
     assert_taut(mask, b)
     assert b.figure.length <= contour_length(mask) + 1e-9
+
+
+@given(_small)
+def test_property_topology_on_any_mask(mask):
+    """Components, holes, dropped and filled pixels all follow from scipy's labels: only components (or
+    holes) whose pixel centres are collinear have zero width."""
+    components, holes, dropped, filled = topology_oracle(mask)
+    if components == 0:
+        with pytest.raises(FigureError):
+            trace_boundary(mask)
+        return
+    b = trace_boundary(mask)
+    assert (b.components, b.holes, b.dropped_pixels, b.filled_pixels) == (components, holes, dropped, filled)
 
 
 @given(_small, st.integers(0, 7))
