@@ -9,14 +9,15 @@ ring, white point for a hole), which is always a vertex of the minimal-perimeter
 lattice points, so the figure has integer coordinates.
 
 Parts of zero width make the shortest path run along itself; those stretches are cut off and their pixels
-counted in :attr:`Boundary.dropped_pixels`. In the minimal-perimeter polygon these are in practice the free-standing
-isolated pixels and straight one-pixel lines (horizontal, vertical or diagonal): a one-pixel line or a
-diagonal link *attached* to a blob keeps a thin sliver of area, because the white points beside its root
-are concave vertices of the polygon (two squares touching at a corner are joined by a neck of width
-sqrt(2) through the two white corner points). Should a path touch itself at a point, it is split there
-into separate rings. Zero-width parts of the background (a one-pixel pinhole, a free straight one-pixel
-crack) collapse the same way; they end up inside the figure and are counted in
-:attr:`Boundary.filled_pixels`.
+counted in :attr:`Boundary.dropped_pixels`. In the minimal-perimeter polygon these are the 8-connected
+components whose pixel centres lie on one line: isolated pixels and free straight one-pixel lines
+(horizontal, vertical or diagonal). A one-pixel line or a diagonal link *attached* to a blob keeps a thin
+sliver of area, because the white points beside its root are concave vertices of the polygon (two squares
+touching at a corner are joined by a neck of width sqrt(2) through the two white corner points). Should a
+path touch itself at a point, it is split there into separate rings. Likewise the background components
+off the border whose centres lie on one line (a one-pixel pinhole, a straight one-pixel crack) have no
+area: they end up inside the figure and are counted in :attr:`Boundary.filled_pixels`. (The tests check
+these counts against scipy's labels on random masks.)
 
 Cost: numpy passes over the mask find the two-coloured horizontal edges (one per ring at least); the Python
 walk and funnel then touch only the corridors, so they grow with the boundary length, not the area.
