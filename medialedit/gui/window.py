@@ -84,6 +84,7 @@ class MainWindow(ActionsMixin, QMainWindow):
         self.canvas.polygon_closed.connect(self.draw_polygon)
         self.canvas.failed.connect(self.show_error)
         self.canvas.notice.connect(self._notice)
+        self.model.preview_changed.connect(self._on_preview)
         self.panel.apply_angle_requested.connect(self.apply_angle)
         self.panel.binarize_requested.connect(self.binarize)
         self.jobs.busy_changed.connect(self._on_busy)
@@ -156,6 +157,15 @@ class MainWindow(ActionsMixin, QMainWindow):
         elif self.statusBar().currentMessage() == "Working...":
             self.statusBar().clearMessage()
         self._update_actions()
+
+    def _on_preview(self) -> None:
+        p = self.model.preview
+        if p is not None and not p.released:
+            cx, cy = p.cut.centre
+            self.statusBar().showMessage(
+                f"Turning {p.angle:.1f} deg around ({cx:.0f}, {cy:.0f}): release to apply, Shift snaps to 15 deg, "
+                "Escape cancels"
+            )
 
     def _notice(self, text: str) -> None:
         self.statusBar().showMessage(text, 6000)

@@ -121,6 +121,7 @@ def test_escape_cancels_and_shift_snaps(qtbot, window, t_png):
     start, end = view_point(canvas, *TIP), view_point(canvas, *AWAY)
     drag(qtbot, canvas, start, end, finish=False)
     assert window.model.preview is not None and window.model.preview.angle != 0.0
+    assert f"Turning {window.model.preview.angle:.1f} deg" in window.statusBar().currentMessage()
     qtbot.keyClick(canvas, Qt.Key.Key_Escape)
     assert window.model.preview is None
     qtbot.mouseRelease(vp, left(), pos=end)
