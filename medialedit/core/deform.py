@@ -22,7 +22,7 @@ from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.errors import DeformationError, SkeletonError
 from medialedit.core.figure import Figure, normalize_figure
-from medialedit.core.geometry import disk, rotate_geometry
+from medialedit.core.geometry import disk, rotate_geometry, rotate_points
 
 if TYPE_CHECKING:  # only for type hints: the skeleton module is imported by the caller
     from medialedit.core.skeleton import Side, Skeleton, SkeletonPoint
@@ -260,8 +260,20 @@ class Cut:
         return out if out.geom_type in ("Polygon", "MultiPolygon") else _polygonal(out)
 
     def result(self, angle_deg: float) -> Figure:
-        """The new figure after turning by ``angle_deg``: :meth:`figure_at`, made a clean figure."""
-        return normalize_figure(self.figure_at(angle_deg))
+        """The new figure after turning by ``angle_deg``, made a clean figure.
+
+        As :meth:`figure_at`, but the disk polygon gets the four points where the radii to the tangent points
+        meet the circle (C1, C2 and their turned images) as extra vertices: the corners of the rest and of
+        the turned part sit on the true circle, and without them the union would keep notches up to the
+        chord error deep there, each a tiny concave corner that the next skeleton would sprout a branch for.
+        """
+        a = reduce_angle(check_angle(angle_deg))
+        if self.tangents is None:
+            return normalize_figure(self.figure_at(a))
+        moved = self.moving if a == 0.0 else rotate_geometry(self.moving, self.centre, a)
+        corners = np.vstack([self.tangents, rotate_points(self.tangents, self.centre, a)])
+        full_disk = _disk_through(self.disk, self.centre, self.radius, corners)
+        return normalize_figure(shapely.union_all([self.rest, moved, full_disk]))
 
 
 def _tangent_direction(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> np.ndarray:
@@ -407,6 +419,24 @@ def _arc(ring: np.ndarray, s_from: float, s_to: float, p_from: np.ndarray, p_to:
     keep = np.flatnonzero((pos > eps) & (pos < span - eps))
     keep = keep[np.argsort(pos[keep])]
     return np.vstack([p_from[None], ring[keep], p_to[None]])
+
+
+def _disk_through(
+    polygon: Polygon, centre: tuple[float, float], radius: float, points: np.ndarray
+) -> Polygon:
+    """The inscribed disk polygon with ``points`` (moved onto the circle) added as vertices in angular order;
+    still convex and inside the true circle."""
+    o = np.asarray(centre, dtype=float)
+    ring = np.asarray(polygon.exterior.coords)[:-1]
+    rel = np.asarray(points, dtype=float) - o
+    n = np.hypot(rel[:, 0], rel[:, 1])
+    extra = o + rel[n > 0] / n[n > 0, None] * radius
+    allp = np.vstack([ring, extra])
+    ang = np.arctan2(allp[:, 1] - o[1], allp[:, 0] - o[0])
+    order = np.argsort(ang, kind="stable")
+    allp, ang = allp[order], ang[order]
+    keep = np.concatenate([[True], np.diff(ang) > 1e-9])
+    return Polygon(allp[keep])
 
 
 def _polygon(coords: np.ndarray) -> BaseGeometry:
