@@ -290,3 +290,21 @@ def test_two_hundred_random_rotations_on_the_horse(horse_png):
     while doc.can_undo:
         doc.undo()
     assert wkb(doc.figure) == first
+
+
+def test_a_rotation_that_merges_components_stays_consistent(tmp_path):
+    img = np.full((160, 240), 255, np.uint8)
+    img[20:101, 20:101] = 0  # body
+    img[50:71, 100:181] = 0  # arm along y = 60
+    img[110:150, 120:200] = 0  # a separate block below the arm's reach
+    Image.fromarray(img).save(tmp_path / "two.png")
+    doc = EditDocument.from_image(tmp_path / "two.png")
+    assert len(shapely.get_parts(doc.figure)) == 2
+    assert len(set(doc.skeleton.components().tolist())) == 2
+    doc.apply(Rotation(130, 60, 175, 60, -70))  # swing the arm down onto the block
+    assert doc.figure.geom_type == "Polygon" and doc.figure.is_valid
+    doc.skeleton.check()
+    assert len(set(doc.skeleton.components().tolist())) == 1
+    assert doc.skeleton.cycle_count() == len(doc.figure.interiors)
+    doc.undo()
+    assert len(shapely.get_parts(doc.figure)) == 2
