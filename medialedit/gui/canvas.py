@@ -220,6 +220,7 @@ class Canvas(QGraphicsView):
         m = self.model
         if m.mode is Mode.DRAW:
             m.draw_move(x, y)
+            self._update_cursor()
             return
         if self._pressed is not None and not self._dragging:
             d = pos - self._pressed[1]
@@ -248,6 +249,25 @@ class Canvas(QGraphicsView):
                 m.hover_at(x, y, self.tolerance())
             except Exception:  # noqa: BLE001 - nothing to highlight there
                 m.clear_hover()
+        self._update_cursor()
+
+    def _update_cursor(self) -> None:
+        """The mouse cursor says what a press would do: pick a joint, turn a fragment, add a vertex, pan."""
+        m = self.model
+        if self._panning is not None or self._space:
+            return
+        if m.mode is Mode.DRAW:
+            shape = Qt.CursorShape.CrossCursor
+        elif self._dragging:
+            shape = Qt.CursorShape.ClosedHandCursor
+        elif m.hover is not None and m.hover.joint_point is not None:
+            shape = Qt.CursorShape.PointingHandCursor
+        elif m.hover is not None and m.hover.cut is not None:
+            shape = Qt.CursorShape.OpenHandCursor
+        else:
+            shape = Qt.CursorShape.ArrowCursor
+        if self.viewport().cursor().shape() != shape:
+            self.viewport().setCursor(shape)
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
         pos, x, y = self._scene_xy(event)
