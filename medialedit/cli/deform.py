@@ -133,3 +133,5 @@ def _report(doc: EditDocument) -> None:
         sys.stdout.write(
             f"dropped pixels: {doc.dropped_pixels} (parts of zero width; upsample the image to keep them)\n"
         )
+    if doc.filled_pixels:
+        sys.stdout.write(f"filled pixels: {doc.filled_pixels} (one-pixel pinholes and cracks of the background)\n")

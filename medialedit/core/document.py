@@ -315,7 +315,7 @@ class EditDocument:
             size = data.get("size")
             if not (isinstance(size, list) and len(size) == 2 and all(isinstance(v, int) for v in size)):
                 raise SessionError(f"session {path} has a broken canvas size")
-            doc = cls.from_polygon(np.asarray(drawn, dtype=float), size=(size[0], size[1]))
+            doc = cls.from_polygon(drawn, size=(size[0], size[1]))
         else:
             raise SessionError(f"session {path} has neither a source image nor a drawn polygon")
         for i, rotation in enumerate(rotations):

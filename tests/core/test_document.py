@@ -237,6 +237,22 @@ def test_bad_sessions_are_refused(good_session, tmp_path, change, words):
         EditDocument.load_session(path)
 
 
+@pytest.mark.parametrize(
+    "drawn, size, words",
+    [
+        ([["a", "b"], [1, 2], [3, 4]], [300, 200], "numeric"),
+        ([[0, 0], [1, 1]], [300, 200], "three"),
+        (7, [300, 200], "points"),
+        ([[0, 0], [50, 0], [0, 50]], "big", "canvas size"),
+    ],
+)
+def test_bad_drawn_sessions_are_refused(tmp_path, drawn, size, words):
+    data = {"format": "medialedit-session", "version": 1, "size": size, "source": None, "mask_options": None,
+            "drawn": drawn, "operations": []}
+    with pytest.raises(SessionError, match=words):
+        EditDocument.load_session(_write(tmp_path / "bad.json", data))
+
+
 @pytest.mark.parametrize("text", ["", "{", "[1, 2]", "\xff\xfe"])
 def test_broken_session_files_are_refused(tmp_path, text):
     path = tmp_path / "broken.json"
