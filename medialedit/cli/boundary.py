@@ -11,8 +11,17 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import sys
 
-from medialedit.cli.common import Timer, add_mask_options, load_figure, print_dropped, ring_coords, write_json
+from medialedit.cli.common import (
+    DROPPED_ADVICE,
+    FILLED_NOTE,
+    Timer,
+    add_mask_options,
+    load_figure,
+    ring_coords,
+    write_json,
+)
 from medialedit.core.figure import figure_rings
 from medialedit.core.svg import SvgDocument
 
@@ -62,17 +71,20 @@ def run(args: argparse.Namespace) -> int:
             doc.add_raster(source.rgba, opacity=0.5)
             doc.add_rings(rings, fill="#4a90d9", fill_opacity=0.35, stroke="#c0392b", stroke_width=0.4)
             doc.write(args.svg)
-    out = [
+    lines = [
         f"image: {source.width} x {source.height} ({source.mode})",
         f"components: {boundary.components}",
         f"holes: {boundary.holes}",
         f"vertices: {boundary.vertex_count}",
         f"area: {figure.area:.1f} px^2",
         f"perimeter: {figure.length:.2f} px",
-        f"dropped pixels: {boundary.dropped_pixels}",
+        f"dropped pixels: {boundary.dropped_pixels}"
+        + (f" ({DROPPED_ADVICE})" if boundary.dropped_pixels else ""),
     ]
-    print("\n".join(out))
-    if boundary.dropped_pixels or boundary.filled_pixels:
-        print_dropped(boundary)
-    timer.print()
+    if boundary.filled_pixels:
+        lines.append(f"filled pixels: {boundary.filled_pixels} ({FILLED_NOTE})")
+    lines.append(timer.line())
+    # With the JSON on stdout, the summary goes to stderr so that the JSON can be piped.
+    out = sys.stderr if args.json == "-" else sys.stdout
+    out.write("\n".join(lines) + "\n")
     return 0

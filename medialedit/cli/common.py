@@ -94,16 +94,21 @@ def load_figure(
     return source, mask, boundary
 
 
+#: What the user is told about dropped and filled pixels (see :class:`~medialedit.core.boundary.Boundary`).
+DROPPED_ADVICE = (
+    "parts of zero width: isolated pixels and straight one-pixel lines; upsample the image to keep them"
+)
+FILLED_NOTE = "one-pixel pinholes and straight cracks of the background, inside the figure now"
+
+
 def print_dropped(boundary: Boundary, out: TextIO | None = None) -> None:
-    """Tell the user, on one line each, about pixels left out of or filled into the figure (never silent)."""
+    """Tell the user, on one line each, about pixels left out of or filled into the figure (never silent;
+    prints nothing when there are none)."""
     out = out or sys.stdout
     if boundary.dropped_pixels:
-        out.write(
-            f"dropped pixels: {boundary.dropped_pixels} (parts of zero width: isolated pixels, one-pixel "
-            f"lines, diagonal links; upsample the image to keep them)\n"
-        )
+        out.write(f"dropped pixels: {boundary.dropped_pixels} ({DROPPED_ADVICE})\n")
     if boundary.filled_pixels:
-        out.write(f"filled pixels: {boundary.filled_pixels} (one-pixel pinholes and cracks of the background)\n")
+        out.write(f"filled pixels: {boundary.filled_pixels} ({FILLED_NOTE})\n")
 
 
 def to_jsonable(value: object) -> object:

@@ -82,10 +82,10 @@ def test_json_to_stdout_and_dropped_pixels_reported(tmp_path, capsys):
     path = tmp_path / "d.png"
     Image.fromarray(np.where(mask, 255, 0).astype(np.uint8)).save(path)
     assert main(["boundary", str(path), "--json", "-"]) == 0
-    out = capsys.readouterr().out
-    data = json.loads(out.split("\n", 1)[0])
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)  # stdout holds the JSON alone, the summary went to stderr
     assert data["figure"]["dropped_pixels"] == 1
-    assert "dropped pixels: 1" in out and "upsample" in out
+    assert "dropped pixels: 1 (" in captured.err and "upsample" in captured.err
 
 
 def test_mask_options_are_used(tmp_path, capsys):
