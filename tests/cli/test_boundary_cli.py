@@ -86,6 +86,9 @@ def test_json_to_stdout_and_dropped_pixels_reported(tmp_path, capsys):
     data = json.loads(captured.out)  # stdout holds the JSON alone, the summary went to stderr
     assert data["figure"]["dropped_pixels"] == 1
     assert "dropped pixels: 1 (" in captured.err and "upsample" in captured.err
+    # Cleaned of specks below 2 pixels, nothing is left to drop.
+    assert main(["boundary", str(path), "--json", "-", "--min-speck", "2"]) == 0
+    assert json.loads(capsys.readouterr().out)["figure"]["dropped_pixels"] == 0
 
 
 def test_mask_options_are_used(tmp_path, capsys):
