@@ -8,7 +8,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from PySide6.QtCore import QObject, QRunnable, QThreadPool, Signal
+from PySide6.QtCore import QObject, QThreadPool, Signal
+
+RETIRED = 64  # finished jobs kept alive (their signal objects only)
 
 
 class _Signals(QObject):
@@ -16,16 +18,18 @@ class _Signals(QObject):
     failed = Signal(object)
 
 
-class Job(QRunnable):
-    """``fn()`` on a pool thread; ``signals.done(result)`` or ``signals.failed(exception)`` on the UI thread."""
+class Job:
+    """``fn()`` on a pool thread; ``signals.done(result)`` or ``signals.failed(exception)`` on the UI thread.
+
+    Not a QRunnable of its own: the pool runs :meth:`run` as a plain callable and owns nothing of ours, so no
+    Qt object is deleted while a worker still uses it.
+    """
 
     def __init__(self, fn: Callable[[], object]) -> None:
-        super().__init__()
         self.fn = fn
         self.signals = _Signals()  # created on the UI thread, so its slots run there
-        self.setAutoDelete(False)
 
-    def run(self) -> None:  # noqa: D102
+    def run(self) -> None:
         try:
             result = self.fn()
         except BaseException as err:  # noqa: BLE001 - everything goes back to the UI thread
@@ -48,7 +52,15 @@ class JobRunner(QObject):
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
         self._running: dict[Job, bool] = {}
+        self._retired: list[Job] = []
         self.pool = QThreadPool.globalInstance()
+
+    def _retire(self, job: Job) -> None:
+        """Keep a finished job's signal object alive for a while, so that it is deleted on this thread long after
+        its worker has returned (never on the worker); drop its function, and with it the data it holds."""
+        job.fn = None
+        self._retired.append(job)
+        del self._retired[:-RETIRED]
 
     @property
     def busy(self) -> bool:
@@ -75,6 +87,7 @@ class JobRunner(QObject):
 
         def finish(callback, value):
             self._running.pop(job, None)
+            self._retire(job)
             try:
                 callback(value)
             finally:
@@ -89,5 +102,5 @@ class JobRunner(QObject):
             self.busy_changed.emit(True)
         if not was_active:
             self.active_changed.emit(True)
-        self.pool.start(job)
+        self.pool.start(job.run)
         return job
