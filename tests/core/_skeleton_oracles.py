@@ -69,3 +69,24 @@ def check_against_point_voronoi(sk, figure, spacing: float = 0.1, tol: float = 1
         if not ok:
             assert cand, f"skeleton point {xy[i]} is farther than {tol} px from the approximate axis"
             assert np.min(np.abs(r[cand] - sk.points[i, 2])) <= tol
+
+
+def interior_loops(figure) -> int:
+    """Independent cycles of the figure's interior: per part, its rings grouped where they touch (shapely),
+    minus one. A hole touching the exterior at a point makes no loop; holes touching each other make one."""
+    total = 0
+    for part in shapely.get_parts(figure):
+        rings = [part.exterior, *part.interiors]
+        group = list(range(len(rings)))
+
+        def find(k: int, group: list[int] = group) -> int:
+            while group[k] != k:
+                k = group[k]
+            return k
+
+        for i in range(len(rings)):
+            for j in range(i + 1, len(rings)):
+                if rings[i].intersects(rings[j]):
+                    group[find(i)] = find(j)
+        total += len({find(k) for k in range(len(rings))}) - 1
+    return total

@@ -13,7 +13,13 @@ from medialedit.core.errors import FigureError
 from medialedit.core.reconstruct import reconstruct
 from medialedit.core.skeleton import build_skeleton
 from tests.core import _masks
-from tests.core._skeleton_oracles import check_against_point_voronoi, check_branch_nodes, check_radii, iou
+from tests.core._skeleton_oracles import (
+    check_against_point_voronoi,
+    check_branch_nodes,
+    check_radii,
+    interior_loops,
+    iou,
+)
 
 
 def _horse(scale: int = 1):
@@ -122,8 +128,7 @@ def test_random_polygons(fig):
     check_radii(sk, sk.figure)
     check_branch_nodes(sk)
     assert iou(reconstruct(sk), sk.figure) >= 0.999
-    holes = sum(len(p.interiors) for p in shapely.get_parts(sk.figure))
-    assert sk.cycle_count() == holes
+    assert sk.cycle_count() == interior_loops(sk.figure)
 
 
 @given(st.integers(0, 2**32 - 1), st.integers(6, 14), st.floats(0.35, 0.65))
@@ -143,4 +148,4 @@ def test_random_masks_through_the_chain(seed, size, density):
     assert iou(reconstruct(sk), fig) >= 0.999
     parts = list(shapely.get_parts(fig))
     assert len(np.unique(sk.components())) == len(parts)
-    assert sk.cycle_count() == sum(len(p.interiors) for p in parts)
+    assert sk.cycle_count() == interior_loops(fig)
