@@ -167,3 +167,62 @@ def test_a_hole_touching_the_exterior_splits_the_side():
     assert inp.n == 3 + 5
     assert sum(1 for p in inp.vertices.tolist() if p == [0, 10]) == 2
     assert shapely.equals(inp.figure, fig)
+
+
+def _corrupt(monkeypatch, change):
+    real = voronoi.run_boost
+
+    def broken(a, b):
+        vxy, edges, flags, cells = real(a, b)
+        return change(vxy.copy(), edges.copy(), flags, cells)
+
+    monkeypatch.setattr(voronoi, "run_boost", broken)
+
+
+_L = shapely.Polygon([(0, 0), (20, 0), (20, 8), (9, 8), (9, 20), (0, 20)])
+
+
+def test_a_diagram_with_moved_vertices_is_refused(monkeypatch):
+    from medialedit.core.errors import SkeletonError
+
+    rng = np.random.default_rng(0)
+    _corrupt(monkeypatch, lambda v, e, f, c: (v + rng.normal(0, 1e-3, v.shape), e, f, c))
+    with pytest.raises(SkeletonError, match="equidistant|outside"):
+        voronoi_diagram(_L)
+
+
+def test_a_diagram_with_a_vertex_outside_is_refused(monkeypatch):
+    from medialedit.core.errors import SkeletonError
+
+    def outside(v, e, f, c):
+        inner = int(np.argmax(v[:, 0] + v[:, 1] * 0.01 - 100 * (v[:, 0] > 19)))  # some vertex inside
+        v[inner] = (100.0, 100.0)
+        return v, e, f, c
+
+    _corrupt(monkeypatch, outside)
+    with pytest.raises(SkeletonError):
+        voronoi_diagram(_L)
+
+
+def test_an_infinite_edge_inside_the_figure_is_refused(monkeypatch):
+    from medialedit.core.errors import SkeletonError
+
+    def cut(v, e, f, c):
+        # make one primary edge between two inner vertices infinite at one end
+        inner = (v[:, 0] > 1) & (v[:, 0] < 19) & (v[:, 1] > 1) & (v[:, 1] < 7)
+        for h in range(0, len(e), 2):
+            if f[h, 0] and e[h, 0] >= 0 and e[h, 1] >= 0 and inner[e[h, 0]] and inner[e[h, 1]]:
+                e[h, 1] = -1
+                e[h + 1, 0] = -1
+                break
+        return v, e, f, c
+
+    _corrupt(monkeypatch, cut)
+    with pytest.raises(SkeletonError, match="infinite"):
+        voronoi_diagram(_L)
+
+
+@pytest.mark.filterwarnings("ignore:invalid value")
+def test_nan_coordinates_are_refused():
+    with pytest.raises(FigureError):
+        prepare_input(shapely.Polygon([(0, 0), (np.nan, 0), (1, 1)]))
