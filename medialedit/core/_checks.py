@@ -20,7 +20,8 @@ def check_skeleton(sk) -> None:
     """Raise SkeletonError unless the skeleton's arrays are consistent and its geometry is right.
 
     Checks: array shapes and offsets; each edge runs from its node u to its node v; degrees; every sample's
-    radius equals its distance to both sites of its piece (relative ``RADIUS_RTOL``, absolute 1e-6 px);
+    radius equals its distance to both sites of its piece and to the whole boundary (relative ``RADIUS_RTOL``,
+    absolute 1e-6 px);
     every sample lies in the figure; nodes of degree >= 3 touch >= 3 sites; independent cycles = holes in
     each component.
     """
@@ -54,6 +55,14 @@ def check_skeleton(sk) -> None:
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             _fail(f"radius {r[i]:.9g} at ({xy[i, 0]:.3f}, {xy[i, 1]:.3f}) but distance to a site {d[i]:.9g}")
+    # globally: no site is nearer than the generating ones (the radius is the distance to the boundary)
+    a, b = sk.sites[~sk.site_is_point, 0:2], sk.sites[~sk.site_is_point, 2:4]
+    tree = shapely.STRtree(shapely.linestrings(np.stack([a, b], axis=1)))
+    _, nearest = tree.query_nearest(shapely.points(xy), return_distance=True, all_matches=False)
+    bad = np.abs(nearest - r) > tol
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        _fail(f"radius {r[i]:.9g} at ({xy[i, 0]:.3f}, {xy[i, 1]:.3f}) but the boundary is {nearest[i]:.9g} away")
     fig = sk.figure
     inside = shapely.intersects_xy(fig, xy[:, 0], xy[:, 1])
     if not inside.all():

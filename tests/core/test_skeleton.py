@@ -254,3 +254,22 @@ def test_touching_rings(fig, components, cycles):
     _radius_ok(sk, sk.figure)
     rec = reconstruct(sk)
     assert rec.intersection(fig).area / rec.union(fig).area > 0.999
+
+
+def test_check_catches_tampering():
+    import dataclasses
+
+    sk = build_skeleton(_h_shape())
+    sk.check()
+    pts = sk.points.copy()
+    pts[len(pts) // 2, 2] *= 1.001  # one radius off by 0.1 %
+    with pytest.raises(SkeletonError, match="radius"):
+        dataclasses.replace(sk, points=pts).check()
+    pts = sk.points.copy()
+    pts[len(pts) // 2, 0] += 0.5  # one sample moved off the medial axis
+    with pytest.raises(SkeletonError):
+        dataclasses.replace(sk, points=pts).check()
+    deg = sk.node_degree.copy()
+    deg[0] += 1
+    with pytest.raises(SkeletonError, match="degree"):
+        dataclasses.replace(sk, node_degree=deg).check()
