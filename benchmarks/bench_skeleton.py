@@ -11,6 +11,8 @@ Targets (issue 3): image to skeleton >= 10x faster than ``medial_axis`` at 2 MP 
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import pyvoronoi
 
@@ -34,6 +36,20 @@ def _bare(a: np.ndarray, b: np.ndarray) -> None:
     pv.GetCells()
 
 
+def _interleaved(fns: dict, repeats: int) -> dict[str, float]:
+    """Median ms of each function, run in turn within every repeat (after one warm-up round), so that the
+    ratios between them see the same machine load."""
+    for fn in fns.values():
+        fn()
+    times: dict[str, list[float]] = {k: [] for k in fns}
+    for _ in range(max(1, repeats)):
+        for k, fn in fns.items():
+            t0 = time.perf_counter()
+            fn()
+            times[k].append((time.perf_counter() - t0) * 1000.0)
+    return {k: float(np.median(v)) for k, v in times.items()}
+
+
 def _repeats(ctx: Context, scale: int) -> tuple[int, int]:
     """(repeats, warm-up runs) for scikit-image, which takes seconds at the large scales."""
     if scale >= 8:
@@ -50,25 +66,36 @@ def run(ctx: Context) -> list[str]:
     total: dict[int, float] = {}
     speedup: dict[int, float] = {}
     bare_ratio: dict[int, float] = {}
+    floor: dict[int, float] = {}
     for scale in ctx.scales:
         mask = ctx.mask(scale)
         figure = trace_boundary(mask).figure
         inp = prepare_input(figure)
         a, b = inp.segments()
         sk = build_skeleton(figure)
-        t_boundary = median_ms(lambda m=mask: trace_boundary(m), ctx.repeats)
-        t_voronoi = median_ms(lambda f=figure: voronoi_diagram(f), ctx.repeats)
-        t_build = median_ms(lambda f=figure: build_skeleton(f), ctx.repeats)
-        t_bare = median_ms(lambda a=a, b=b: _bare(a, b), ctx.repeats)
-        t_total = median_ms(lambda m=mask: build_skeleton(trace_boundary(m).figure), ctx.repeats)
+        graph_times: list[float] = []
+        t = _interleaved(
+            {
+                "boundary": lambda m=mask: trace_boundary(m),
+                "voronoi": lambda f=figure: voronoi_diagram(f),
+                "build": lambda f=figure, g=graph_times: g.append(build_skeleton(f).timings["graph"] * 1000.0),
+                "bare": lambda a=a, b=b: _bare(a, b),
+                "total": lambda m=mask: build_skeleton(trace_boundary(m).figure),
+            },
+            ctx.repeats,
+        )
+        t_boundary, t_voronoi, t_build = t["boundary"], t["voronoi"], t["build"]
+        t_bare, t_total = t["bare"], t["total"]
+        t_graph = float(np.median(graph_times))
         reps, warm = _repeats(ctx, scale)
         t_medial = median_ms(lambda m=mask: medial_axis(m), reps, warm)
         total[scale] = t_total
+        floor[scale] = t_medial / (t_boundary + t_bare)
         speedup[scale] = t_medial / t_total
         bare_ratio[scale] = t_build / t_bare
         rows.append([
             f"{scale}x", f"{mask.size / 1e6:.2f}", inp.n, sk.n_nodes, sk.n_edges, len(sk.points),
-            t_boundary, t_voronoi, max(0.0, t_build - t_voronoi), t_total, t_bare, t_medial,
+            t_boundary, t_voronoi, t_graph, t_total, t_bare, t_medial,
             f"{speedup[scale]:.1f}", f"{bare_ratio[scale]:.2f}",
         ])
     lines = [
@@ -76,7 +103,8 @@ def run(ctx: Context) -> list[str]:
         "",
         "`trace_boundary` + `build_skeleton` on the mask (nearest-neighbour upscaling); the Voronoi stage "
         "(input preparation, exact segment checks, Boost, read-back, classification, diagram checks) and the "
-        "graph stage (chains, parabola sampling, radii); `medial_axis` on the same mask; the bare pyvoronoi run "
+        "graph stage (chains, parabola sampling, radii), all run in turn within each repeat; "
+        "`medial_axis` on the same mask; the bare pyvoronoi run "
         "on the same segments (AddSegment, Construct, GetVertices/GetEdges/GetCells).",
         "",
     ]
@@ -91,6 +119,10 @@ def run(ctx: Context) -> list[str]:
             lines.append(
                 f"Target: >= {target:g}x faster than medial_axis at {scale}x: {speedup[scale]:.1f}x, "
                 f"**{verdict(speedup[scale], target, at_most=False)}**."
+            )
+            lines.append(
+                f"  (at {scale}x even the boundary stage plus the bare pyvoronoi run alone would be only "
+                f"{floor[scale]:.1f}x faster than medial_axis.)"
             )
         else:
             lines.append(f"Target at {scale}x ({target:g}x faster than medial_axis) not run (quick mode).")
