@@ -150,81 +150,91 @@ def shortest_closed_path(
     return path
 
 
+Box = tuple[int, int, int, int]  # (x0, y0, x1, y1), closed
+
+
 def clean_ring(ring: list[tuple[int, int]]) -> list[tuple[int, int]]:
     """Remove repeated and collinear vertices of a closed ring, and zero-width spikes (a reversal along a line).
 
     The ring is a list of integer points without the closing repeat; the result may have fewer than three
     points, meaning the ring had no area.
     """
-    return _clean(ring)[0]
+    return _clean(ring, [])
 
 
-def ring_loops(path: list[tuple[int, int]]) -> tuple[list[list[tuple[int, int]]], bool]:
-    """The loops of area of a closed shortest path, and whether anything of zero width was cut off.
+def ring_loops(path: list[tuple[int, int]]) -> tuple[list[list[tuple[int, int]]], list[Box]]:
+    """The loops of area of a closed shortest path, and boxes around whatever of zero width was cut off.
 
     The path is cleaned (:func:`clean_ring`), split where it touches itself (:func:`split_loops`) and each
-    loop cleaned again; loops without area are left out. The flag is True when the path doubled back
-    somewhere, touched itself or lost a loop: only then can pixels of its corridor end up outside the
-    figure (black) or inside it (white).
+    loop cleaned again; loops without area are left out. Only inside the boxes (a spike's, a lost loop's, a
+    pinch point's) can pixels of the corridor end up outside the figure (black) or inside it (white); no
+    boxes means nothing was lost.
     """
-    ring, reversed_ = _clean(path)
+    boxes: list[Box] = []
+    ring = _clean(path, boxes)
     pieces = split_loops(ring) if len(ring) >= 3 else [ring]
-    degenerate = reversed_ or len(pieces) > 1
     loops = []
     for piece in pieces:
-        loop, rev = _clean(piece) if len(pieces) > 1 else (piece, False)
-        degenerate = degenerate or rev
+        loop = _clean(piece, boxes) if len(pieces) > 1 else piece
         if len(loop) >= 3 and signed_area2(loop) != 0:
             loops.append(loop)
-        else:
-            degenerate = True
-    return loops, degenerate
+        elif piece:
+            boxes.append(_box(piece))
+    if len(pieces) > 1:
+        boxes.extend((x, y, x, y) for x, y in set(pieces[0]) & set(p for q in pieces[1:] for p in q))
+    return loops, boxes
 
 
-def _clean(ring: list[tuple[int, int]]) -> tuple[list[tuple[int, int]], bool]:
+def _box(points: list[tuple[int, int]]) -> Box:
+    xs = [p[0] for p in points]
+    ys = [p[1] for p in points]
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+def _clean(ring: list[tuple[int, int]], boxes: list[Box]) -> list[tuple[int, int]]:
+    """The cleaned ring (see :func:`clean_ring`); adds to ``boxes`` a box around every spike removed."""
     out: deque[tuple[int, int]] = deque()
-    reversed_ = False
     for p in ring:
-        reversed_ |= _push(out, p)
-    if out:
-        reversed_ |= _push(out, out[0])
+        _push(out, p, boxes)
+    if len(out) >= 2:
+        _push(out, out[0], boxes)  # around the seam once more ...
+        if len(out) >= 2 and out[-1] == out[0]:
+            out.pop()  # ... without the closing repeat
     # Close the seam, where the first vertex meets the last, until nothing changes there.
     while len(out) >= 3:
         if out[-1] == out[0]:
             out.pop()
-            reversed_ = True
         elif _collinear(out[-2], out[-1], out[0]):
-            reversed_ |= _backwards(out[-2], out[-1], out[0])
+            _note(out[-2], out[-1], out[0], boxes)
             out.pop()
         elif _collinear(out[-1], out[0], out[1]):
-            reversed_ |= _backwards(out[-1], out[0], out[1])
+            _note(out[-1], out[0], out[1], boxes)
             out.popleft()
         else:
             break
-    return list(out), reversed_
+    return list(out)
 
 
 def _collinear(p: tuple[int, int], q: tuple[int, int], r: tuple[int, int]) -> bool:
     return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) == 0
 
 
-def _backwards(p: tuple[int, int], q: tuple[int, int], r: tuple[int, int]) -> bool:
-    """p -> q -> r turns back at q (the three being collinear)."""
-    return (q[0] - p[0]) * (r[0] - q[0]) + (q[1] - p[1]) * (r[1] - q[1]) <= 0
+def _note(p: tuple[int, int], q: tuple[int, int], r: tuple[int, int], boxes: list[Box]) -> None:
+    """q (between p and r, collinear) is about to go: if the ring turned back there, a spike goes too."""
+    if (q[0] - p[0]) * (r[0] - q[0]) + (q[1] - p[1]) * (r[1] - q[1]) <= 0:
+        boxes.append(_box([p, q, r]))
 
 
-def _push(out: deque[tuple[int, int]], p: tuple[int, int]) -> bool:
-    """Append p, first popping the vertices it makes collinear; True when the ring doubled back."""
+def _push(out: deque[tuple[int, int]], p: tuple[int, int], boxes: list[Box]) -> None:
+    """Append p, first popping the vertices it makes collinear (noting the spikes among them)."""
     if out and out[-1] == p:
-        return True
-    reversed_ = False
+        return
     while len(out) >= 2 and _collinear(out[-2], out[-1], p):
-        reversed_ |= _backwards(out[-2], out[-1], p)
+        _note(out[-2], out[-1], p, boxes)
         out.pop()
         if out[-1] == p:
-            return True
+            return
     out.append(p)
-    return reversed_
 
 
 def split_loops(ring: list[tuple[int, int]]) -> list[list[tuple[int, int]]]:

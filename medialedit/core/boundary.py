@@ -109,19 +109,19 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     by, bx = np.divmod(bflat, wp)
     wy, wx = np.divmod(wflat, wp)
     bx, by, wx, wy = (bx - 1).tolist(), (by - 1).tolist(), (wx - 1).tolist(), (wy - 1).tolist()
-    partial: list[tuple[int, int]] = []  # portal ranges of the corridors that lost something
+    partial: list[tuple[int, int, list]] = []  # portal ranges of corridors that lost something, and where
     dropped_whole: list[tuple[int, int]] = []  # ... of outer corridors without any area
     filled_whole: list[tuple[int, int]] = []  # ... of hole corridors without any area
     for first, end, outer, b in corridors:
         path = _lattice.shortest_closed_path(bx, by, wx, wy, outer, first, end)
-        loops, degenerate = _lattice.ring_loops(path)
+        loops, lost = _lattice.ring_loops(path)
         if not loops:
             # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
             # (all its pixels filled).
             (dropped_whole if outer else filled_whole).append((first, end))
             continue
-        if degenerate:
-            partial.append((first, end))
+        if lost:
+            partial.append((first, end, lost))
         for loop in loops:
             (shells if _lattice.signed_area2(loop) > 0 else holes).append((loop, b))
 
@@ -134,7 +134,7 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     shapely.prepare(figure)
     if repaired:
         # An overlay joined or cut rings: count over every corridor point.
-        dropped, filled = _count_exact(figure, bflat, wflat, [(0, len(bs))], wp)
+        dropped, filled = _count_exact(figure, bflat, wflat, [(0, len(bs), None)], wp)
     else:
         dropped, filled = _count_exact(figure, bflat, wflat, partial, wp)
         dropped += _count_unique(bflat, dropped_whole)
@@ -226,26 +226,42 @@ def _clean_coords(coords) -> list[tuple[int, int]]:
 
 
 def _count_exact(
-    figure: Figure, bflat: np.ndarray, wflat: np.ndarray, ranges: list[tuple[int, int]], wp: int
+    figure: Figure, bflat: np.ndarray, wflat: np.ndarray, ranges: list[tuple[int, int, list | None]], wp: int
 ) -> tuple[int, int]:
     """(black points the closed figure does not cover, white points inside its open interior) among the
-    points of the portals in ``ranges``. Points off every corridor need no check: a black one is a corner
-    of an all-black triangle, which lies inside the figure, a white one of an all-white triangle outside."""
+    points of the portals in ``ranges`` that lie in the range's boxes (all of them for ``None``).
+
+    Points off every corridor need no check: a black one is a corner of an all-black triangle, which lies
+    inside the figure, a white one of an all-white triangle outside. Nor do points of a corridor away from
+    the places where its path lost something of zero width."""
     if not ranges:
         return 0, 0
-    xs, ys = _unique_xy(_gather(bflat, ranges), wp)
+    xs, ys = _unique_xy(_gather(bflat, ranges, wp), wp)
     dropped = len(xs) - int(np.count_nonzero(shapely.intersects_xy(figure, xs, ys)))
-    xs, ys = _unique_xy(_gather(wflat, ranges), wp)
+    xs, ys = _unique_xy(_gather(wflat, ranges, wp), wp)
     filled = int(np.count_nonzero(shapely.contains_xy(figure, xs, ys)))
     return dropped, filled
 
 
-def _gather(flat: np.ndarray, ranges: list[tuple[int, int]]) -> np.ndarray:
-    return np.concatenate([flat[a:b] for a, b in ranges])
+def _gather(flat: np.ndarray, ranges: list[tuple[int, int, list | None]], wp: int) -> np.ndarray:
+    """The flat points of the ranges, each limited to its boxes (image coordinates, closed)."""
+    chunks = []
+    for first, end, boxes in ranges:
+        pts = flat[first:end]
+        if boxes is not None and len(boxes) <= 64:
+            ys, xs = np.divmod(pts, wp)
+            xs = xs - 1
+            ys = ys - 1
+            keep = np.zeros(len(pts), dtype=bool)
+            for x0, y0, x1, y1 in boxes:
+                keep |= (xs >= x0) & (xs <= x1) & (ys >= y0) & (ys <= y1)
+            pts = pts[keep]
+        chunks.append(pts)
+    return np.concatenate(chunks)
 
 
 def _count_unique(flat: np.ndarray, ranges: list[tuple[int, int]]) -> int:
-    return int(len(np.unique(_gather(flat, ranges)))) if ranges else 0
+    return int(len(np.unique(np.concatenate([flat[a:b] for a, b in ranges])))) if ranges else 0
 
 
 def _unique_xy(flat: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray]:
