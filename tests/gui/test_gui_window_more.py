@@ -119,6 +119,8 @@ def test_space_and_drag_pans_without_editing(qtbot, window, t_png):
 
 
 def test_run_editor_opens_the_default_example(qtbot, tmp_path, monkeypatch):
+    """``run_editor(None)`` shows a window on the default example and returns the event loop's status. The loop
+    is replaced by one that runs until the window is idle (quitting the test's application would break it)."""
     from medialedit.gui import app as app_module
     from medialedit.gui.window import MainWindow
 
@@ -126,19 +128,19 @@ def test_run_editor_opens_the_default_example(qtbot, tmp_path, monkeypatch):
         QSettings.setPath(fmt, QSettings.Scope.UserScope, str(tmp_path))
     seen = {}
 
-    def poll():
+    def loop(app):
         windows = [w for w in QApplication.topLevelWidgets() if isinstance(w, MainWindow) and w.isVisible()]
-        if windows and windows[0].idle and windows[0].model.document is not None:
-            seen["path"] = windows[0].current_path
-            seen["title"] = windows[0].windowTitle()
-            windows[0].close()
-            QApplication.instance().quit()
-        else:
-            QTimer.singleShot(20, poll)
+        assert len(windows) == 1
+        w = windows[0]
+        qtbot.addWidget(w)
+        qtbot.waitUntil(lambda: w.idle and w.model.document is not None, timeout=30_000)
+        seen.update(path=w.current_path, title=w.windowTitle(), image=w.model.image_rgba is not None)
+        w.close()
+        return 7
 
-    QTimer.singleShot(0, poll)
-    assert app_module.run_editor(None) == 0
-    assert seen["path"] == app_module.default_example()
+    monkeypatch.setattr(QApplication, "exec", loop)
+    assert app_module.run_editor(None) == 7
+    assert seen["path"] == app_module.default_example() and seen["image"]
     assert "horse" in seen["title"]
 
 
@@ -155,3 +157,34 @@ def test_default_example_falls_back_to_skimage(tmp_path, monkeypatch, missing_ex
     pixels = np.asarray(Image.open(path))
     assert pixels.shape == data.horse().shape
     assert np.array_equal(pixels == 0, ~data.horse())  # the horse black on white
+
+
+def test_slow_work_runs_off_the_ui_thread(qtbot, window, t_png, monkeypatch):
+    """While a slow open runs, the UI thread keeps handling events, the busy indicator shows and edits wait."""
+    import threading
+    import time
+
+    from medialedit.gui import window as window_module
+
+    real = window_module.EditDocument.from_image
+    threads = []
+
+    def slow(path, mask_options=None):
+        threads.append(threading.current_thread())
+        time.sleep(0.6)
+        return real(path, mask_options)
+
+    monkeypatch.setattr(window_module.EditDocument, "from_image", staticmethod(slow))
+    t0 = time.perf_counter()
+    window.open_path(t_png)
+    assert time.perf_counter() - t0 < 0.3  # returned at once
+    assert window.busy and window.busy_bar.isVisible() and not window.act_undo.isEnabled()
+    ticks = []
+    timer = QTimer()
+    timer.timeout.connect(lambda: ticks.append(time.perf_counter()))
+    timer.start(20)
+    wait_idle(qtbot, window)
+    timer.stop()
+    assert len(ticks) >= 10  # the event loop ran all along
+    assert threads and threads[0] is not threading.main_thread()
+    assert window.model.document is not None and not window.busy_bar.isVisible()
