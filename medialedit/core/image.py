@@ -246,8 +246,7 @@ def figure_mask(
         mask = image.alpha >= (ALPHA_THRESHOLD if threshold is None else threshold)
     elif image.is_colour:
         colour = image.values
-        background = np.median(_border(colour), axis=0)
-        distance = np.sqrt(((colour - background) ** 2).sum(axis=2) / 3.0)
+        distance = _colour_distance(colour, np.median(_border(colour), axis=0))
         mask = distance > _threshold(distance, threshold)
     else:
         grey = image.values
@@ -264,6 +263,19 @@ def figure_mask(
     if count == mask.size:
         raise ImageError("the mask covers the whole image: no background (try --invert or a --threshold)")
     return mask
+
+
+def _colour_distance(colour: np.ndarray, background: np.ndarray) -> np.ndarray:
+    """Euclidean distance (H, W) of each colour from ``background``, scaled to [0, 1]; computed in bands of
+    rows so that the temporaries stay small on large images."""
+    h, w = colour.shape[:2]
+    out = np.empty((h, w), dtype=np.float64)
+    step = max(1, (1 << 20) // max(1, w))
+    for r in range(0, h, step):
+        d = colour[r : r + step] - background
+        np.einsum("ijk,ijk->ij", d, d, out=out[r : r + step])
+    out /= 3.0
+    return np.sqrt(out, out=out)
 
 
 def clean_specks(mask: np.ndarray, min_speck: int) -> np.ndarray:
