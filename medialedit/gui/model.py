@@ -23,6 +23,7 @@ from PySide6.QtCore import QObject, Signal
 from medialedit.core.deform import Cut, choose_side, snap_joint
 from medialedit.core.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
+from medialedit.core.figure import figure_rings
 from medialedit.core.prune import prune
 from medialedit.core.skeleton import Side, SkeletonPoint
 
@@ -172,7 +173,8 @@ class ViewerModel(QObject):
         self.set_document(document)
 
     def figure_info(self) -> dict[str, object]:
-        """Counts about the figure: components, holes, skeleton vertices and edges."""
+        """Counts about the figure: components, holes, outline vertices (of its polygon), skeleton vertices and
+        edges, and the edges that pruning shows."""
         if self.document is None:
             return {}
         figure = self.document.figure
@@ -181,6 +183,7 @@ class ViewerModel(QObject):
         return {
             "components": len(polygons),
             "holes": sum(len(p.interiors) for p in polygons),
+            "outline vertices": int(sum(len(ring) for ring in figure_rings(figure))),
             "vertices": int(len(skeleton.nodes)),
             "edges": int(len(skeleton.edge_nodes)),
             "shown edges": int(self.shown_edges.sum()),

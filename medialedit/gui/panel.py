@@ -109,10 +109,20 @@ class Panel(QWidget):
         box = QGroupBox("Figure")
         form = QFormLayout(box)
         self.info_labels: dict[str, QLabel] = {}
-        for key in ("components", "holes", "vertices", "edges", "shown edges", "radius", "rebuild"):
+        titles = {
+            "components": "Components",
+            "holes": "Holes",
+            "outline vertices": "Outline vertices",
+            "vertices": "Skeleton vertices",
+            "edges": "Skeleton edges",
+            "shown edges": "Shown edges",
+            "radius": "Radius under cursor",
+            "rebuild": "Last rebuild",
+        }
+        for key, title in titles.items():
             label = QLabel("-")
             label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-            form.addRow(key.capitalize(), label)
+            form.addRow(title, label)
             self.info_labels[key] = label
         layout.addWidget(box)
         layout.addStretch(1)

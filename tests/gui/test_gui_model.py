@@ -220,6 +220,8 @@ def test_layers_and_prune_threshold(model):
     info = model.figure_info()
     assert info["components"] == 1 and info["holes"] == 0
     assert info["vertices"] == len(model.document.skeleton.nodes)
+    # the T's outline: 8 corners (shapely's count of its exterior ring, less the closing point)
+    assert info["outline vertices"] == len(model.document.figure.exterior.coords) - 1 == 8
 
 
 # ------------------------------------------------------------------------------------------ drawing
