@@ -127,13 +127,21 @@ class MaskOptions:
         """From :meth:`to_dict`'s form; raises :class:`ImageError` on bad values."""
         try:
             threshold = data.get("threshold")
+            invert = data.get("invert", False)
+            min_speck = data.get("min_speck", 0)
+            if not isinstance(invert, bool) or isinstance(min_speck, bool) or isinstance(threshold, bool):
+                raise TypeError
+            if isinstance(min_speck, float) and not min_speck.is_integer():
+                raise ValueError
             opts = cls(
                 threshold=None if threshold is None else float(threshold),
-                invert=bool(data.get("invert", False)),
-                min_speck=int(data.get("min_speck", 0)),
+                invert=invert,
+                min_speck=int(min_speck),
             )
-        except (TypeError, ValueError, AttributeError):
-            raise ImageError("bad mask options") from None
+        except (TypeError, ValueError, AttributeError, OverflowError):
+            raise ImageError(
+                "bad mask options (threshold in [0, 1] or null, invert true/false, min_speck >= 0)"
+            ) from None
         _check_options(opts.threshold, opts.min_speck)
         return opts
 

@@ -337,8 +337,10 @@ def test_mask_options_round_trip_and_apply():
     assert np.array_equal(opts.apply(image), figure_mask(image, threshold=0.25, invert=True, min_speck=3))
     with pytest.raises(ImageError):
         MaskOptions.from_dict({"threshold": "abc"})
-    with pytest.raises(ImageError):
-        MaskOptions.from_dict({"threshold": 3})
+    for bad in ({"threshold": 3}, {"invert": "false"}, {"min_speck": 2.5}, {"min_speck": -1}, {"threshold": True}):
+        with pytest.raises(ImageError):
+            MaskOptions.from_dict(bad)
+    assert MaskOptions.from_dict({}) == MaskOptions()
 
 
 def test_from_array_kinds():
