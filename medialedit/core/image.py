@@ -149,6 +149,9 @@ class MaskOptions:
 def read_image(path: str | os.PathLike, *, max_pixels: int | None = MAX_PIXELS) -> SourceImage:
     """Read PNG, JPEG, BMP, TIFF or GIF (the first frame) in any mode Pillow knows.
 
+    Grey images keep their native precision (16-bit, 32-bit and float TIFF/PNG); Pillow decodes 16-bit
+    *colour* files at 8 bits per channel. JPEG and TIFF orientation tags are applied.
+
     The size in the file's header is checked against ``max_pixels`` (width x height; ``None``: no limit)
     before any pixel is decoded. Raises :class:`ImageError` for a missing, unreadable, truncated or
     non-image file, or one above the limit.
