@@ -101,6 +101,17 @@ def test_jpeg(tmp_path, mode):
     assert np.array_equal(figure_mask(image), shape_mask())
 
 
+def test_jpeg_orientation_tag_is_applied(tmp_path):
+    im = Image.fromarray(grey_picture(0, 255))
+    exif = Image.Exif()
+    exif[0x0112] = 6  # "rotate 90 degrees clockwise to display"
+    path = str(tmp_path / "rot.jpg")
+    im.save(path, exif=exif, quality=95)
+    image = read_image(path)
+    assert (image.width, image.height) == (H, W)
+    assert np.array_equal(figure_mask(image), np.rot90(shape_mask(), -1))
+
+
 def test_animated_gif_uses_first_frame(tmp_path):
     first = grey_picture()
     other = np.full((H, W), 235, np.uint8)
