@@ -64,6 +64,8 @@ class MainWindow(ActionsMixin, QMainWindow):
         scroll = QScrollArea()
         scroll.setWidget(self.panel)
         scroll.setWidgetResizable(True)
+        scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        scroll.setMinimumWidth(self.panel.sizeHint().width() + scroll.verticalScrollBar().sizeHint().width() + 4)
         dock = QDockWidget("Tools", self)
         dock.setObjectName("tools")
         dock.setWidget(scroll)
