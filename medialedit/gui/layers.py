@@ -180,7 +180,7 @@ class OverlayLayer(_Layer):
         self.background = QColor(255, 255, 255)
         self.show_image = True
         self.side_lines: list[list[QLineF]] = []
-        self._paths: dict[int, QPainterPath] = {}
+        self._paths: dict[int, tuple[object, QPainterPath]] = {}
 
     def set_image(self, pixmap: QPixmap | None, background: QColor) -> None:
         self.pixmap = pixmap
@@ -216,14 +216,15 @@ class OverlayLayer(_Layer):
         return drawing.lines_of(np.hstack([piece[:-1], piece[1:]]))
 
     def _path(self, geom) -> QPainterPath:
-        key = id(geom)
-        path = self._paths.get(key)
-        if path is None:
+        """The painter path of ``geom``, cached while that very object lives (the entry keeps it alive, so that
+        its id cannot be reused by another geometry)."""
+        entry = self._paths.get(id(geom))
+        if entry is None or entry[0] is not geom:
             if len(self._paths) > 32:
                 self._paths.clear()
-            path = drawing.geometry_path(geom)
-            self._paths[key] = path
-        return path
+            entry = (geom, drawing.geometry_path(geom))
+            self._paths[id(geom)] = entry
+        return entry[1]
 
     def draw(self, painter: QPainter) -> None:
         m = self.model
