@@ -92,6 +92,11 @@ def test_open_pick_drag_rotate_undo_redo(qtbot, window, t_png, messages):
     window.act_redo.trigger()
     wait_idle(qtbot, window)
     assert len(doc.operations) == 1
+    qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+    assert doc.operations == ()
+    qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier)
+    wait_idle(qtbot, window)
+    assert len(doc.operations) == 1 and same_figure(window.model.document.figure, oracle.figure)
 
 
 def test_hover_highlights_joint_and_fragment(qtbot, window, t_png):
