@@ -12,6 +12,7 @@ from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem
 
+from medialedit.core.deform import Joint
 from medialedit.gui import drawing
 from medialedit.gui.model import Mode, ViewerModel
 
@@ -258,11 +259,23 @@ class OverlayLayer(_Layer):
                     painter.setPen(cosmetic(colour, 1.5, Qt.PenStyle.DashLine))
                 painter.drawLines(lines)
                 painter.restore()
-            p = sel.joint_point
-            self._draw_joint(painter, p.x, p.y, p.r, QColor(230, 30, 30), sel.side.tangents)
+            joint = self.shown_joint()
+            p = joint.point
+            self._draw_joint(painter, p.x, p.y, p.r, QColor(230, 30, 30), joint.side.tangents)
         if m.hover is not None and m.hover.joint_point is not None and m.preview is None:
             p = m.hover.joint_point
             self._draw_joint(painter, p.x, p.y, p.r, HOVER, p.tangents)
+
+    def shown_joint(self) -> Joint:
+        """The joint drawn as selected: the one the core cuts at for the drag in progress, or for a press under
+        the cursor, else the selection's (the model keeps it equal to the core's ``resolve_joint``)."""
+        m = self.model
+        if m.preview is not None:
+            return m.preview.cut.joint
+        if m.hover is not None and m.hover.cut is not None:
+            return m.hover.cut.joint
+        sel = m.selection
+        return Joint(sel.joint_point, sel.side)
 
     def _is_preview_side(self, side) -> bool:
         s = self.model.preview.cut.joint.side

@@ -20,12 +20,14 @@ from enum import Enum
 import numpy as np
 from PySide6.QtCore import QObject, Signal
 
-from medialedit.core.deform import Cut, choose_side, snap_joint
+from medialedit.core.deform import Cut, resolve_joint, snap_joint
 from medialedit.core.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
 from medialedit.core.figure import figure_rings
 from medialedit.core.prune import prune
 from medialedit.core.skeleton import Side, SkeletonPoint
+from medialedit.gui.selection import Selection, far_node, same_point, same_side, selection_towards
+from medialedit.gui.selection import side_index as _side_index
 
 LAYERS: tuple[str, ...] = ("image", "outline", "pruned", "full", "circles")
 LAYER_TITLES: dict[str, str] = {
@@ -37,6 +39,7 @@ LAYER_TITLES: dict[str, str] = {
 }
 SNAP_DEGREES = 15.0
 DEFAULT_EPS = 1.5
+MAX_CUTS = 32  # cuts kept per selection (one per resolved joint and side)
 
 
 class Mode(Enum):
@@ -44,21 +47,6 @@ class Mode(Enum):
 
     ROTATE = "rotate"
     DRAW = "draw"
-
-
-@dataclass(frozen=True)
-class Selection:
-    """The selected joint: where the user clicked (image coordinates), the joint the core snapped it to, its sides
-    and which of them is the one to turn."""
-
-    click: tuple[float, float]
-    joint_point: SkeletonPoint
-    sides: tuple[Side, ...]
-    side_index: int
-
-    @property
-    def side(self) -> Side:
-        return self.sides[self.side_index]
 
 
 @dataclass(frozen=True)
@@ -134,6 +122,7 @@ class ViewerModel(QObject):
         self.rebuild_ms: float | None = None
         self.busy: bool = False
         self._cuts: dict[tuple, Cut | None] = {}
+        self._preferred_sides: dict[tuple, Side] = {}
 
     # ----------------------------------------------------------------- document
     def set_document(self, document: EditDocument | None, *, rebuild_ms: float | None = None) -> None:
@@ -206,6 +195,7 @@ class ViewerModel(QObject):
             self._update_prune()
 
     def _update_prune(self) -> None:
+        self._preferred_sides.clear()  # which sides pruning shows decides the side first offered
         if self.document is None:
             self.shown_edges = np.zeros(0, dtype=bool)
         else:
@@ -227,7 +217,8 @@ class ViewerModel(QObject):
     # ------------------------------------------------------- hover, selection
     def hover_at(self, x: float, y: float, tolerance: float) -> Hover | None:
         """Update the hover state for the cursor at (x, y); ``tolerance`` is how near (image pixels) the skeleton
-        must be for a click to pick a joint."""
+        must be for a click to pick a joint. The joint shown is the one a click there would select (the core's
+        ``resolve_joint``), the fragment the one a press there would turn (the core's cut)."""
         if self.document is None or self.busy or self.mode is not Mode.ROTATE or self.preview is not None:
             return self.hover
         skeleton = self.document.skeleton
@@ -235,7 +226,7 @@ class ViewerModel(QObject):
         inside = bool(self.document.figure.covers(_point(x, y)))
         joint_point = None
         if nearest.distance <= tolerance or (inside and self.selection is None):
-            joint_point = self._snap(x, y)
+            joint_point = self._pick_point(x, y)
         cut = self._cut_towards(x, y) if self.selection is not None else None
         radius = float(nearest.r) if inside else None
         self.hover = Hover(x, y, joint_point, cut, radius)
@@ -258,39 +249,74 @@ class ViewerModel(QObject):
         if skeleton.nearest_point(x, y).distance <= tolerance or (inside and self.selection is None):
             self.select(x, y)
         elif self.selection is not None and inside:
-            side, _target = self.side_at(x, y)
-            self.set_side(_side_index(self.selection.sides, side))
+            _side, target = self.side_at(x, y)
+            self._select_towards(target)
         else:
             self.clear_selection()
         return self.selection
 
     def select(self, x: float, y: float) -> Selection:
-        """Select the joint the core snaps (x, y) to, as the document will when applying a rotation there.
+        """Select the joint that a rotation at (x, y) turns about: the core's ``resolve_joint``, as the document
+        uses when applying it (near an earlier joint's disk that is not always the vertex ``snap_joint`` names).
 
         The side first chosen is the one leading to the smallest fragment (fewest skeleton edges) among the sides
         that pruning shows, usually the limb's tip. Raises :class:`~medialedit.core.errors.SkeletonError` when
         (x, y) is far from the skeleton.
         """
-        document = self._require_document()
-        skeleton = document.skeleton
-        joint_point = snap_joint(skeleton, x, y)
-        sides = tuple(skeleton.sides(joint_point))
-        if not sides:
-            raise DeformationError("nothing to turn at this point of the skeleton")
-        # the first side offered: the smallest fragment among those pruning shows (the limb's tip, not a spur)
+        self._require_document()
         self._cuts.clear()
-        sizes = [len(skeleton.walk(joint_point, s).edges) + (0 if self._is_shown(s) else 10**9) for s in sides]
-        self.selection = Selection((float(x), float(y)), joint_point, sides, int(np.argmin(sizes)))
+        self.selection = self._pick(x, y)
         self.selection_changed.emit()
         return self.selection
 
+    def _pick(self, x: float, y: float) -> Selection:
+        """The selection a click at (x, y) makes (see :meth:`select`), without changing anything."""
+        skeleton = self._require_document().skeleton
+        first = snap_joint(skeleton, x, y)
+        sides = tuple(skeleton.sides(first))
+        if not sides:
+            raise DeformationError("nothing to turn at this point of the skeleton")
+        click = (float(x), float(y))
+        sel = selection_towards(skeleton, click, far_node(skeleton, sides[self._preferred(first, sides)]))
+        best = self._preferred(sel.joint_point, sel.sides)
+        if best != sel.side_index:
+            # the resolved joint is another point: offer its smallest side if the core keeps that joint for it
+            other = selection_towards(skeleton, click, sel.targets[best])
+            if same_point(other.joint_point, sel.joint_point) and other.side_index == best:
+                sel = other
+        return sel
+
+    def _pick_point(self, x: float, y: float) -> SkeletonPoint | None:
+        try:
+            return self._pick(x, y).joint_point
+        except MedialEditError:
+            return None
+
+    def _preferred(self, point: SkeletonPoint, sides: tuple[Side, ...]) -> int:
+        """The side leading to the smallest fragment among those pruning shows (the limb's tip, not a spur);
+        cached per vertex or edge (the walks from inside an edge do not depend on where in it)."""
+        key = ("node", point.node) if point.node is not None else ("edge", point.edge)
+        if key not in self._preferred_sides:
+            skeleton = self._require_document().skeleton
+            sizes = [len(skeleton.walk(point, s).edges) + (0 if self._is_shown(s) else 10**9) for s in sides]
+            self._preferred_sides[key] = sides[int(np.argmin(sizes))]
+        return _side_index(sides, self._preferred_sides[key])
+
     def set_side(self, index: int) -> None:
-        """Make side ``index`` of the selected joint the one to turn."""
+        """Make side ``index`` of the selected joint the one to turn (the joint shown follows the core: should
+        it resolve that side's rotation at another point, the selection moves there)."""
         if self.selection is None or not 0 <= index < len(self.selection.sides):
             return
         if index != self.selection.side_index:
-            s = self.selection
-            self.selection = Selection(s.click, s.joint_point, s.sides, index)
+            self._select_towards(self.selection.targets[index])
+
+    def _select_towards(self, target: tuple[float, float]) -> None:
+        """Select the joint and side that a rotation at the click towards ``target`` turns (the core decides)."""
+        sel = self.selection
+        assert sel is not None
+        new = selection_towards(self._require_document().skeleton, sel.click, target)
+        if not (same_point(new.joint_point, sel.joint_point) and same_side(new.side, sel.side)):
+            self.selection = new
             self.selection_changed.emit()
 
     def clear_selection(self) -> None:
@@ -300,76 +326,79 @@ class ViewerModel(QObject):
             self.selection_changed.emit()
 
     def side_target(self, side: Side) -> tuple[float, float]:
-        """A point that the core's ``choose_side`` maps back to ``side``: the far node of the side's edge, which
-        lies in that side's fragment."""
-        document = self._require_document()
-        x, y = document.skeleton.nodes[int(side.towards)]
-        return float(x), float(y)
+        """A point of ``side``'s fragment (its far node), which the core's ``choose_side`` maps back to it."""
+        return far_node(self._require_document().skeleton, side)
 
     def rotation_for_selection(self, angle: float) -> Rotation:
-        """The :class:`Rotation` of the selected joint and side by ``angle`` degrees."""
+        """The :class:`Rotation` of the selected joint and side by ``angle`` degrees (at the click, towards the
+        side's target: the core resolves it to the joint shown)."""
         if self.selection is None:
             raise DeformationError("no joint selected: click near the skeleton first")
-        tx, ty = self.side_target(self.selection.side)
-        x, y = self.selection.click
+        sel = self.selection
+        tx, ty = sel.target if sel.target is not None else self.side_target(sel.side)
+        x, y = sel.click
         return Rotation(x=x, y=y, tx=tx, ty=ty, angle=float(angle))
 
-    def _snap(self, x: float, y: float) -> SkeletonPoint | None:
-        try:
-            return snap_joint(self._require_document().skeleton, x, y)
-        except MedialEditError:
-            return None
-
     def side_at(self, x: float, y: float) -> tuple[Side, tuple[float, float]]:
-        """The side of the selected joint that pressing at (x, y) turns, and the (tx, ty) to give the core for it.
+        """The side that pressing at (x, y) turns about the selected click, and the (tx, ty) to give the core.
 
-        The core's ``choose_side`` decides. When it names a side that pruning hides (a spur towards a corner of
-        the outline, a sliver to turn), the shown side whose moving part (made by the core) holds (x, y) is
-        taken instead, else the selected side: the user sees and drags the pruned skeleton.
+        The core's ``resolve_joint`` at the click towards (x, y) decides. When it names a side that pruning
+        hides (a spur towards a corner of the outline, a sliver to turn), the shown side of the selected joint
+        whose moving part (made by the core) holds (x, y) is taken instead, else the selected side: the user
+        sees and drags the pruned skeleton.
         """
         document = self._require_document()
         sel = self.selection
         if sel is None:
             raise DeformationError("no joint selected: click near the skeleton first")
-        side = choose_side(document.skeleton, sel.joint_point, x, y)
-        shown = [s for s in sel.sides if self._is_shown(s)]
-        if self._is_shown(side) or not shown:
-            return side, (float(x), float(y))
+        joint = resolve_joint(document.skeleton, *sel.click, x, y)
+        shown = [i for i, s in enumerate(sel.sides) if self._is_shown(s)]
+        if self._is_shown(joint.side) or not shown:
+            return joint.side, (float(x), float(y))
         here = _point(x, y)
-        for s in shown:
-            cut = self._cut_of(s)
+        for i in shown:
+            cut = self._cut_for(sel.targets[i])
             if cut is not None and cut.moving.covers(here):
-                return s, self.side_target(s)
-        fallback = sel.side if self._is_shown(sel.side) else shown[0]
-        return fallback, self.side_target(fallback)
+                return cut.joint.side, sel.targets[i]
+        i = sel.side_index if sel.side_index in shown else shown[0]
+        return sel.sides[i], sel.targets[i]
 
     def _is_shown(self, side: Side) -> bool:
         shown = self.shown_edges
         n_edges = len(self._require_document().skeleton.edge_nodes)
         return len(shown) != n_edges or bool(shown[int(side.edge)])
 
-    def _cut_of(self, side: Side, target: tuple[float, float] | None = None) -> Cut | None:
-        """The core's cut of the selected joint on ``side`` (cached per side; ``None`` when refused)."""
-        key = (int(side.edge), int(side.towards))
+    def _cut_for(self, target: tuple[float, float]) -> Cut | None:
+        """The core's cut for a rotation at the selected click towards ``target`` (``None`` when refused);
+        cached per resolved joint and side, which is all the cut depends on."""
+        assert self.selection is not None and self.document is not None
+        cx, cy = self.selection.click
+        try:
+            joint = resolve_joint(self.document.skeleton, cx, cy, *target)
+        except MedialEditError:
+            return None
+        p, s = joint.point, joint.side
+        key = (p.x, p.y, p.node, p.edge, int(s.edge), int(s.towards), bool(s.forward))
         if key not in self._cuts:
-            assert self.selection is not None and self.document is not None
-            cx, cy = self.selection.click
-            tx, ty = target if target is not None else self.side_target(side)
+            if len(self._cuts) > MAX_CUTS:
+                self._cuts.clear()
             try:
-                self._cuts[key] = self.document.begin_preview(cx, cy, tx, ty)
+                self._cuts[key] = self.document.begin_preview(cx, cy, *target)
             except MedialEditError:
                 self._cuts[key] = None
         return self._cuts[key]
 
     def _cut_towards(self, x: float, y: float) -> Cut | None:
         """The fragment that pressing at (x, y) would turn around the selected joint."""
-        side, target = self.side_at(x, y)
-        return self._cut_of(side, target)
+        _side, target = self.side_at(x, y)
+        return self._cut_for(target)
 
     # --------------------------------------------------------------------- drag
     def begin_drag(self, x: float, y: float) -> Preview:
-        """Start turning, around the selected joint, the fragment that holds (x, y).
+        """Start turning, about the selected click, the fragment that holds (x, y).
 
+        The selection becomes the joint and side of the core's cut (they differ from the selected ones only
+        when the press is in another side's fragment, or the core resolves that side at another point).
         Raises :class:`MedialEditError` (no selection, joint on a loop); nothing changes then.
         """
         document = self._require_document()
@@ -378,6 +407,10 @@ class ViewerModel(QObject):
         cx, cy = self.selection.click
         _side, target = self.side_at(x, y)
         cut = document.begin_preview(cx, cy, *target)
+        sel = self.selection
+        if not (same_point(cut.joint.point, sel.joint_point) and same_side(cut.joint.side, sel.side)):
+            self.selection = selection_towards(document.skeleton, sel.click, target)
+            self.selection_changed.emit()
         self.preview = Preview(cut, (float(x), float(y)), 0.0, cut.figure_at(0.0), target)
         self.preview_changed.emit()
         return self.preview
@@ -475,13 +508,6 @@ class ViewerModel(QObject):
         self.selection_changed.emit()
         self.hover_changed.emit()
         self.preview_changed.emit()
-
-
-def _side_index(sides: tuple[Side, ...], side: Side) -> int:
-    for i, s in enumerate(sides):
-        if s.edge == side.edge and s.towards == side.towards:
-            return i
-    return 0
 
 
 def _point(x: float, y: float):
