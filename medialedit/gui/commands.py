@@ -54,5 +54,4 @@ class DocumentCommand(QUndoCommand):
         self.window.show_document(self.new)
 
     def undo(self) -> None:  # noqa: D102
-        if self.old is not None:
-            self.window.show_document(self.old)
+        self.window.show_document(self.old)  # None: back to the blank sheet of a new drawing

@@ -24,6 +24,7 @@ class ActionsMixin:
 
     def _make_actions(self) -> None:
         a = self._action
+        self.act_new = a("&New Drawing", self.new_drawing, ["Ctrl+N"], "Draw a polygon on a blank sheet")
         self.act_open = a("&Open...", self.open_dialog, ["Ctrl+O"], "Open an image or a saved session")
         self.act_save = a("&Save Session...", self.save_session_dialog, ["Ctrl+S"], "Save the edit as a session")
         self.act_png = a("Export &PNG...", self.export_png_dialog, ["Ctrl+E"], "Save the bent image as PNG")
@@ -55,6 +56,7 @@ class ActionsMixin:
 
         bar = self.menuBar()
         file_menu = bar.addMenu("&File")
+        file_menu.addAction(self.act_new)
         file_menu.addAction(self.act_open)
         self.recent_menu = file_menu.addMenu("Open &Recent")
         self.recent_menu.aboutToShow.connect(self._fill_recent)

@@ -14,7 +14,7 @@ import traceback
 from pathlib import Path
 
 import numpy as np
-from PySide6.QtCore import QSettings, Qt, QTimer
+from PySide6.QtCore import QCoreApplication, QSettings, Qt, QTimer
 from PySide6.QtGui import QUndoStack
 from PySide6.QtWidgets import (
     QDockWidget,
@@ -130,6 +130,9 @@ class MainWindow(ActionsMixin, QMainWindow):
                 pass  # a damaged settings file: keep the default
 
     def closeEvent(self, event) -> None:  # noqa: D102
+        if not self.confirm_discard("quitting"):
+            event.ignore()
+            return
         self.settings.setValue("window/geometry", self.saveGeometry())
         self.settings.setValue("window/state", self.saveState())
         for name, visible in self.model.layers.items():
@@ -188,6 +191,7 @@ class MainWindow(ActionsMixin, QMainWindow):
         for act in (self.act_save, self.act_png, self.act_svg, self.act_apply):
             act.setEnabled(idle and has_doc)
         self.act_open.setEnabled(idle)
+        self.act_new.setEnabled(idle)
 
     def _update_title(self) -> None:
         name = Path(self.current_path).name if self.current_path else "untitled"
@@ -223,6 +227,64 @@ class MainWindow(ActionsMixin, QMainWindow):
             else "Rotate: click near the skeleton to pick a joint, then drag the figure"
         )
         self.statusBar().showMessage(msg)
+
+    # ------------------------------------------------------------ unsaved edits
+    def has_unsaved_changes(self) -> bool:
+        """The document is not as it was opened or last saved as a session: rotations (or a drawn polygon, a new
+        binarization) that a session would keep and that would be lost."""
+        return self.model.document is not None and not self.undo_stack.isClean()
+
+    def confirm_discard(self, before: str) -> bool:
+        """Ask, when there are unsaved changes, whether to save them (as a session), discard them or cancel
+        ``before`` (e.g. "quitting"); True when the caller may go on."""
+        if self.busy:  # a rotation being applied: let it land first, so that the question is about all of it
+            self.jobs.pool.waitForDone(60_000)
+            QCoreApplication.processEvents()
+        if not self.has_unsaved_changes():
+            return True
+        buttons = QMessageBox.StandardButton
+        name = Path(self.current_path).name if self.current_path else "the drawing"
+        count = len(self.model.document.operations)
+        what = f"{count} rotation{'s' if count != 1 else ''}" if count else "changes"
+        answer = QMessageBox.question(
+            self,
+            APP_NAME,
+            f"The edit of {name} has {what} not saved in a session. Save them before {before}?",
+            buttons.Save | buttons.Discard | buttons.Cancel,
+            buttons.Save,
+        )
+        if answer == buttons.Save:
+            return self._save_session_now()
+        return answer == buttons.Discard
+
+    def _save_session_now(self) -> bool:
+        """Ask for a session file and write it at once (the caller is about to drop the document); False when
+        the user cancels the dialog or the file cannot be written (a message says why)."""
+        default = str(Path(self._dialog_folder()) / f"{self._stem()}-session.json")
+        path, _ = QFileDialog.getSaveFileName(self, "Save Session", default, "Sessions (*.json)")
+        if not path:
+            return False
+        try:
+            self.model.document.save_session(path)
+        except (MedialEditError, OSError) as err:
+            self.show_error(" ".join(str(err).split()) or type(err).__name__)
+            return False
+        self.undo_stack.setClean()
+        self.statusBar().showMessage(f"Saved {path}", 5000)
+        return True
+
+    def new_drawing(self) -> None:
+        """Start afresh on a blank sheet in draw mode (after asking about unsaved changes)."""
+        if self.busy or not self.confirm_discard("starting a new drawing"):
+            return
+        self.undo_stack.clear()
+        self.current_path = None
+        self._image_generation += 1
+        self.show_document(None)
+        self.undo_stack.setClean()
+        self._update_title()
+        self.canvas.fit()
+        self.set_mode(Mode.DRAW)
 
     # ------------------------------------------------------------------ errors
     def show_error(self, message: str) -> None:
@@ -261,10 +323,15 @@ class MainWindow(ActionsMixin, QMainWindow):
 
         self.jobs.start(lambda: render(doc), done, lambda err: self._failed(err, "Rendering"), blocking=False)
 
-    def open_path(self, path: str) -> None:
-        """Open an image or a saved session (``.json``) off the UI thread; errors become a message box."""
+    def open_path(self, path: str, *, confirm: bool = True) -> None:
+        """Open an image or a saved session (``.json``) off the UI thread; errors become a message box.
+
+        With unsaved changes the user is first asked to save or discard them (unless ``confirm`` is False: the
+        caller asked already)."""
         if self.busy:
             self.statusBar().showMessage("Busy: try again in a moment", 3000)
+            return
+        if confirm and not self.confirm_discard("opening another file"):
             return
         path = str(path)
 
@@ -441,9 +508,11 @@ class MainWindow(ActionsMixin, QMainWindow):
         return Path(self.current_path).stem if self.current_path else "figure"
 
     def open_dialog(self) -> None:
+        if self.busy or not self.confirm_discard("opening another file"):
+            return
         path, _ = QFileDialog.getOpenFileName(self, "Open", self._dialog_folder(), OPEN_FILTER)
         if path:
-            self.open_path(path)
+            self.open_path(path, confirm=False)
 
     def save_session_dialog(self) -> None:
         default = str(Path(self._dialog_folder()) / f"{self._stem()}-session.json")

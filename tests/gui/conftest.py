@@ -20,12 +20,15 @@ def t_png(tmp_path):
 
 @pytest.fixture
 def messages(monkeypatch):
-    """Every message box the editor would show, as (kind, text); none of them blocks."""
+    """Every message box the editor would show, as (kind, text); none of them blocks. A question offering
+    Discard (unsaved changes) is answered Discard, any other box Ok."""
     shown: list[tuple[str, str]] = []
 
     def fake(kind):
-        def box(parent, title, text, *args, **kwargs):
+        def box(parent, title, text, buttons=None, *args, **kwargs):
             shown.append((kind, text))
+            if buttons is not None and buttons & QMessageBox.StandardButton.Discard:
+                return QMessageBox.StandardButton.Discard
             return QMessageBox.StandardButton.Ok
 
         return staticmethod(box)
