@@ -280,6 +280,10 @@ def step1() -> Image.Image:
         ("diagonal rule (\"/\")", lambda cv, x, y: cv.line([(x + 2, y + 8), (x + 18, y - 8)], INK, 2.0,
                                                           image=False)),
         ("minimal-perimeter polygon", lambda cv, x, y: cv.line([(x, y), (x + 20, y)], MPP, 3.0, image=False)),
+        ("its vertices: figure pixels at convex turns, background pixels at concave ones",
+         lambda cv, x, y: (cv.dot((x + 4, y), 6.0, BLACK, image=False), cv.dot((x + 4, y), 3.0, MPP, image=False),
+                           cv.dot((x + 18, y), 5.0, WHITE, outline=(110, 110, 110), width=1.3, image=False),
+                           cv.dot((x + 18, y), 3.0, MPP, image=False))),
     ])
     return c.finish()
 
@@ -435,6 +439,8 @@ def step3() -> Image.Image:
     c.label(c.px(o) + (10, 8), "O", MPP, anchor="la", image=False)
     centroid = np.asarray(cut.moving.representative_point().coords[0])
     c.label(centroid, "M_s", MOVING_EDGE, anchor="mm")
+    palm = (262.0, 400.0)  # a spot in the palm, clear of the skeleton
+    c.label(palm, "rest (stays)", INK, anchor="mm")
     c.label((8, 8), "Cut at the joint O: the circle S(O) touches the", anchor="la", image=False)
     c.label((8, 24), "outline at C1, C2; the radii cut off M_s (orange).", anchor="la", image=False)
 
