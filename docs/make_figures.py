@@ -62,8 +62,11 @@ HAND_THUMB = (115, 332, 77, 293, -25.0)  # examples/README.md: close the thumb a
 
 
 def font(size: int = 13) -> ImageFont.ImageFont:
-    """Pillow's built-in font (no font file is read)."""
-    return ImageFont.load_default(size=size)
+    """Pillow's built-in font (no font file is read); it needs Pillow built with FreeType (anchors, halos)."""
+    f = ImageFont.load_default(size=size)
+    if not isinstance(f, ImageFont.FreeTypeFont):
+        raise SystemExit("make_figures.py: this Pillow has no FreeType; its built-in font cannot be sized")
+    return f
 
 
 def ramp(t: float) -> tuple[int, int, int]:
