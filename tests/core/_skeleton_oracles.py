@@ -34,16 +34,23 @@ def iou(a, b) -> float:
 
 
 def dense_boundary(figure, spacing: float) -> np.ndarray:
-    """Points along every ring of the figure, at most ``spacing`` apart, all vertices included."""
+    """Points along every ring of the figure, at most ``spacing`` apart, all vertices included, and
+    geometrically denser towards every vertex (down to 1e-4 px from it): near a reflex vertex that is almost
+    in line with a side, the medial axis is a steep parabola whose approximate vertices would otherwise be
+    far apart."""
     out = []
+    near = 3.0 * 0.9 ** np.arange(90)  # 3 px down to ~2e-4 px
     for part in shapely.get_parts(figure):
         for ring in [part.exterior, *part.interiors]:
             c = np.asarray(ring.coords)
             a, b = c[:-1], c[1:]
-            n = np.maximum(1, np.ceil(np.hypot(*(b - a).T) / spacing).astype(int))
+            length = np.hypot(*(b - a).T)
+            n = np.maximum(1, np.ceil(length / spacing).astype(int))
             for k in range(len(a)):
-                t = np.arange(n[k])[:, None] / n[k]
-                out.append(a[k] + t * (b[k] - a[k]))
+                t = np.arange(n[k]) / n[k]
+                d = near[near < 0.5 * length[k]] / length[k]
+                t = np.concatenate([t, d, 1.0 - d])
+                out.append(a[k] + t[:, None] * (b[k] - a[k]))
     return np.unique(np.vstack(out), axis=0)
 
 

@@ -129,6 +129,7 @@ def test_random_polygons(fig):
     check_branch_nodes(sk)
     assert iou(reconstruct(sk), sk.figure) >= 0.999
     assert sk.cycle_count() == interior_loops(sk.figure)
+    check_against_point_voronoi(sk, sk.figure, spacing=0.05, tol=1.0)
 
 
 @given(st.integers(0, 2**32 - 1), st.integers(6, 14), st.floats(0.35, 0.65))
