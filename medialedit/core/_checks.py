@@ -55,6 +55,19 @@ def check_skeleton(sk) -> None:
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             _fail(f"radius {r[i]:.9g} at ({xy[i, 0]:.3f}, {xy[i, 1]:.3f}) but distance to a site {d[i]:.9g}")
+    # piece sites are (left, right) of the direction from u to v: test at the middle of each piece's first chord
+    first_chord = sk.piece_offsets[:-1]
+    p0, p1 = xy[first_chord], xy[first_chord + 1]
+    mid, d = 0.5 * (p0 + p1), p1 - p0
+    for k, sign in ((0, 1.0), (1, -1.0)):
+        s = sk.sites[sk.piece_sites[:, k]]
+        ab = s[:, 2:4] - s[:, 0:2]
+        ll = (ab * ab).sum(axis=1)
+        t = np.clip(((mid - s[:, 0:2]) * ab).sum(axis=1) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+        foot = s[:, 0:2] + t[:, None] * ab
+        side = d[:, 0] * (foot[:, 1] - mid[:, 1]) - d[:, 1] * (foot[:, 0] - mid[:, 0])
+        if np.any(sign * side < -1e-9 * np.maximum(1.0, np.abs(mid).max())):
+            _fail("a piece's sites are not (left, right) of its direction")
     # globally: no site is nearer than the generating ones (the radius is the distance to the boundary)
     a, b = sk.sites[~sk.site_is_point, 0:2], sk.sites[~sk.site_is_point, 2:4]
     tree = shapely.STRtree(shapely.linestrings(np.stack([a, b], axis=1)))

@@ -269,6 +269,9 @@ def test_check_catches_tampering():
     pts[len(pts) // 2, 0] += 0.5  # one sample moved off the medial axis
     with pytest.raises(SkeletonError):
         dataclasses.replace(sk, points=pts).check()
+    swapped = sk.piece_sites[:, ::-1].copy()
+    with pytest.raises(SkeletonError, match="left, right"):
+        dataclasses.replace(sk, piece_sites=swapped).check()
     deg = sk.node_degree.copy()
     deg[0] += 1
     with pytest.raises(SkeletonError, match="degree"):
