@@ -121,7 +121,7 @@ def run(ctx: Context) -> list[str]:
                 f"**{verdict(speedup[scale], target, at_most=False)}**."
             )
             lines.append(
-                f"  (at {scale}x even the boundary stage plus the bare pyvoronoi run alone would be only "
+                f"  (the floor at {scale}x, boundary stage + bare pyvoronoi run alone: "
                 f"{floor[scale]:.1f}x faster than medial_axis.)"
             )
         else:
