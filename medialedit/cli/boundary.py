@@ -19,10 +19,10 @@ from medialedit.cli.common import (
     Timer,
     add_mask_options,
     load_figure,
-    ring_coords,
     write_json,
 )
 from medialedit.core.figure import figure_rings
+from medialedit.core.jsondoc import figure_json
 from medialedit.core.svg import SvgDocument
 
 
@@ -55,15 +55,9 @@ def run(args: argparse.Namespace) -> int:
                 args.json,
                 {
                     "image": {"width": source.width, "height": source.height},
-                    "figure": {
-                        "components": boundary.components,
-                        "holes": boundary.holes,
-                        "area": float(figure.area),
-                        "perimeter": float(figure.length),
-                        "rings": ring_coords(rings),
-                        "dropped_pixels": boundary.dropped_pixels,
-                        "filled_pixels": boundary.filled_pixels,
-                    },
+                    "figure": figure_json(
+                        figure, dropped_pixels=boundary.dropped_pixels, filled_pixels=boundary.filled_pixels
+                    ),
                 },
             )
         if args.svg:

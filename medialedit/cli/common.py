@@ -138,18 +138,6 @@ def write_json(path: str, data: object) -> None:
         write_text_atomic(path, text)
 
 
-def ring_coords(rings: list[np.ndarray]) -> list[list[list[float]]]:
-    """Rings as JSON-ready lists of [x, y], integers where the coordinates are integral."""
-    out = []
-    for ring in rings:
-        arr = np.asarray(ring, dtype=float)
-        if arr.size and np.all(arr == np.round(arr)):
-            out.append(arr.astype(np.int64).tolist())
-        else:
-            out.append(arr.tolist())
-    return out
-
-
 class Timer:
     """Wall-clock times of named stages, in milliseconds, in the order they ran."""
 

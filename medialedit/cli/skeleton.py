@@ -16,10 +16,11 @@ import math
 
 import numpy as np
 
-from medialedit.cli.common import Timer, add_mask_options, load_figure, print_dropped, ring_coords, write_json
+from medialedit.cli.common import Timer, add_mask_options, load_figure, print_dropped, write_json
 from medialedit.core.figure import figure_rings
+from medialedit.core.jsondoc import figure_json, skeleton_json
 from medialedit.core.prune import prune
-from medialedit.core.skeleton import Skeleton, build_skeleton
+from medialedit.core.skeleton import build_skeleton
 from medialedit.core.svg import SvgDocument
 
 
@@ -52,26 +53,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def skeleton_json(sk: Skeleton, edges: np.ndarray | None = None) -> dict:
-    """The skeleton (or the chosen edges of it, a (E,) bool mask) as JSON-ready nodes and edges."""
-    keep = np.ones(sk.n_edges, dtype=bool) if edges is None else np.asarray(edges, dtype=bool)
-    chosen = np.flatnonzero(keep)
-    used = np.unique(sk.edge_nodes[chosen]) if len(chosen) else np.zeros(0, dtype=np.int64)
-    number = np.full(sk.n_nodes, -1, dtype=np.int64)
-    number[used] = np.arange(len(used))
-    degree = np.bincount(number[sk.edge_nodes[chosen]].ravel(), minlength=len(used))
-    nodes = [
-        {"x": float(sk.nodes[n, 0]), "y": float(sk.nodes[n, 1]), "r": float(sk.node_radius[n]), "degree": int(d)}
-        for n, d in zip(used.tolist(), degree.tolist(), strict=True)
-    ]
-    out_edges = [
-        {"u": int(number[sk.edge_nodes[e, 0]]), "v": int(number[sk.edge_nodes[e, 1]]),
-         "points": sk.edge_points(e).tolist()}
-        for e in chosen.tolist()
-    ]
-    return {"nodes": nodes, "edges": out_edges}
-
-
 def run(args: argparse.Namespace) -> int:
     timer = Timer()
     source, _mask, boundary = load_figure(args, timer=timer)
@@ -88,15 +69,9 @@ def run(args: argparse.Namespace) -> int:
         if args.json:
             doc = {
                 "image": {"width": source.width, "height": source.height},
-                "figure": {
-                    "components": boundary.components,
-                    "holes": boundary.holes,
-                    "area": float(figure.area),
-                    "perimeter": float(figure.length),
-                    "rings": ring_coords(rings),
-                    "dropped_pixels": boundary.dropped_pixels,
-                    "filled_pixels": boundary.filled_pixels,
-                },
+                "figure": figure_json(
+                    figure, dropped_pixels=boundary.dropped_pixels, filled_pixels=boundary.filled_pixels
+                ),
                 "skeleton": skeleton_json(sk),
             }
             if keep is not None:

@@ -80,27 +80,15 @@ def skeleton_json_document(document, *, prune_eps: float | None = 1.5) -> dict:
     "skeleton": {"nodes": [{"x", "y", "r", "degree"}], "edges": [{"u", "v", "points": [[x, y, r], ...]}]},
     "pruned": {...}, "operations": [...]}``: the full skeleton (each edge's points run from node u to node
     v), the pruned one with ``prune_eps`` (left out when ``None``), and the rotations that led here."""
-    import shapely
-
-    # the skeleton command's own builders, so that both documents stay one format
-    from medialedit.cli.common import ring_coords
-    from medialedit.cli.skeleton import skeleton_json
-    from medialedit.core.figure import figure_rings
+    from medialedit.core.jsondoc import figure_json, skeleton_json
     from medialedit.core.prune import prune
 
     skeleton = document.skeleton
     figure = document.figure
     w, h = document.size
-    parts = list(shapely.get_parts(figure))
     out = {
         "image": {"width": w, "height": h},
-        "figure": {
-            "components": len(parts),
-            "holes": sum(len(p.interiors) for p in parts),
-            "area": float(figure.area),
-            "perimeter": float(figure.length),
-            "rings": ring_coords(figure_rings(figure)),
-        },
+        "figure": figure_json(figure),
         "skeleton": skeleton_json(skeleton),
     }
     if prune_eps is not None:
