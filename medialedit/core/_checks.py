@@ -93,17 +93,25 @@ def check_skeleton(sk) -> None:
     parts = list(shapely.get_parts(fig))
     edges_per = np.bincount(comps[u], minlength=comps.max() + 1)
     nodes_per = np.bincount(comps, minlength=comps.max() + 1)
-    # the component's widest circle centre picks its part of the figure
-    for c in range(comps.max() + 1):
-        members = np.flatnonzero(comps == c)
-        best = members[np.argmax(sk.node_radius[members])]
-        x, y = sk.nodes[best]
-        holes = [_loops(p) for p in parts if p.intersects(shapely.Point(x, y))]
-        if not holes:
+    # the component's widest circle centre picks its part of the figure (one tree query for all components)
+    n_comp = int(comps.max()) + 1
+    order = np.lexsort((-sk.node_radius, comps))
+    first_of = np.flatnonzero(np.r_[True, np.diff(comps[order]) != 0])
+    best = order[first_of]
+    tree = shapely.STRtree(parts)
+    c_idx, p_idx = tree.query(shapely.points(sk.nodes[best]), predicate="intersects")
+    part_of = np.full(n_comp, -1)
+    part_of[c_idx[::-1]] = p_idx[::-1]  # the first part hit, as the loop over parts did
+    loops = {}
+    for c in range(n_comp):
+        if part_of[c] < 0:
             _fail(f"component {c} lies in no part of the figure")
+        k = int(part_of[c])
+        if k not in loops:
+            loops[k] = _loops(parts[k])
         cycles = edges_per[c] - nodes_per[c] + 1
-        if cycles != holes[0]:
-            _fail(f"component {c} has {cycles} independent cycles but its part has {holes[0]} holes")
+        if cycles != loops[k]:
+            _fail(f"component {c} has {cycles} independent cycles but its part has {loops[k]} holes")
     if comps.max() + 1 != len(parts):
         _fail(f"{comps.max() + 1} skeleton components for {len(parts)} parts of the figure")
 
