@@ -361,6 +361,9 @@ def document_motions(document) -> list[Motion]:
             m = (step, Motion.from_cut(step.cut, step.angle))
             cache[id(step)] = m
         motions.append(m[1])
+    # keep only the applied steps: an entry holds its step (cut, figure, skeleton) alive, and undone steps that a
+    # new rotation replaced would otherwise pile up for the document's whole life (found by the editor soak)
+    document.render_cache["motions"] = {id(s): cache[id(s)] for s in document.steps}
     return motions
 
 

@@ -27,6 +27,7 @@ class Job:
 
     def __init__(self, fn: Callable[[], object]) -> None:
         self.fn = fn
+        self.callbacks: tuple | None = None  # (on_done, on_failed) until the job has reported
         self.signals = _Signals()  # created on the UI thread, so its slots run there
 
     def run(self) -> None:
@@ -36,6 +37,14 @@ class Job:
             self.signals.failed.emit(err)
         else:
             self.signals.done.emit(result)
+
+
+def _disconnect(signals: _Signals) -> None:
+    for signal in (signals.done, signals.failed):
+        try:
+            signal.disconnect()
+        except (RuntimeError, TypeError):  # nothing connected
+            pass
 
 
 class JobRunner(QObject):
@@ -57,9 +66,15 @@ class JobRunner(QObject):
 
     def _retire(self, job: Job) -> None:
         """Keep a finished job's signal object alive for a while, so that it is deleted on this thread long after
-        its worker has returned (never on the worker); drop its function, and with it the data it holds."""
+        its worker has returned (never on the worker); drop its function, and with it the data it holds.
+
+        A job leaving the list is disconnected: its slots (closures that refer to the job) are held by the
+        signal object on the C++ side, a cycle that Python's garbage collector cannot see, so the job, its
+        signal object and everything the slots refer to would live for ever."""
         job.fn = None
         self._retired.append(job)
+        for old in self._retired[:-RETIRED]:
+            _disconnect(old.signals)
         del self._retired[:-RETIRED]
 
     @property
@@ -84,9 +99,14 @@ class JobRunner(QObject):
         job = Job(fn)
         was_busy, was_active = self.busy, self.active
         self._running[job] = blocking
+        # the callbacks live on the job, not in the slots' closures, so that a finished job lets go of them
+        # (they hold documents and pictures) while its signal object is kept alive
+        job.callbacks = (on_done, on_failed)
 
-        def finish(callback, value):
+        def finish(which: int, value):
             self._running.pop(job, None)
+            callback = job.callbacks[which]
+            job.callbacks = None
             self._retire(job)
             try:
                 callback(value)
@@ -96,8 +116,8 @@ class JobRunner(QObject):
                 if not self.active:
                     self.active_changed.emit(False)
 
-        job.signals.done.connect(lambda r: finish(on_done, r))
-        job.signals.failed.connect(lambda e: finish(on_failed, e))
+        job.signals.done.connect(lambda r: finish(0, r))
+        job.signals.failed.connect(lambda e: finish(1, e))
         if blocking and not was_busy:
             self.busy_changed.emit(True)
         if not was_active:
