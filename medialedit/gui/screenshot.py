@@ -1,7 +1,8 @@
 """Screenshots of the real editor window for the README: ``python -m medialedit.gui.screenshot [--out docs]``.
 
-Opens the default example, picks the suggested shoulder joint with a mouse click, hovers over the leg (before),
-drags it by 30 degrees with mouse events (during), releases (after). Runs offscreen unless a display is set.
+Opens the default example, picks the suggested neck joint with a mouse click, hovers over the head (before:
+the fragment that would turn is shaded), drags it down by 45 degrees with mouse events (during), releases
+(after: the horse grazing). Runs offscreen unless a display is set.
 Writes ``screenshot-before.png``, ``screenshot-drag.png`` and ``screenshot-after.png``.
 """
 
@@ -15,9 +16,9 @@ import tempfile
 import time
 from pathlib import Path
 
-JOINT = (268.0, 164.0)  # the horse's shoulder (examples/README.md)
-LIMB = (269.0, 250.0)  # a point on the foreleg
-ANGLE = 30.0
+JOINT = (288.0, 84.0)  # the horse's neck (examples/README.md: lower the head to graze)
+LIMB = (335.0, 45.0)  # a point on the head
+ANGLE = -45.0  # clockwise on screen: the head goes down
 
 
 def _wait(app, window, timeout: float = 60.0) -> None:
@@ -49,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
         "--rotate",
         default=None,
         metavar="X,Y,TX,TY,DEG",
-        help="the bend: joint (X, Y), a point (TX, TY) on the limb, angle (default: the horse's foreleg, 30 deg)",
+        help="the bend: joint (X, Y), a point (TX, TY) on the limb, angle (default: the horse's head, -45 deg)",
     )
     parser.add_argument("--prefix", default="screenshot", help="file name prefix (default screenshot)")
     args = parser.parse_args(argv)
@@ -85,7 +86,13 @@ def main(argv: list[str] | None = None) -> int:
     left, none = Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier
     QTest.mouseMove(vp, at(*joint))
     QTest.mouseClick(vp, left, none, at(*joint))
-    QTest.mouseMove(vp, at(*limb))
+    window.panel.angle.setValue(angle)  # the panel shows the bend made below
+    # hover over the limb where no other joint is announced, so that the picture shows the fragment only
+    for dx, dy in [(0, 0), (8, 8), (-8, 8), (8, -8), (-8, -8), (12, 0), (0, 12), (-12, 0), (0, -12)]:
+        QTest.mouseMove(vp, at(limb[0] + dx, limb[1] + dy))
+        hover = window.model.hover
+        if hover is not None and hover.cut is not None and hover.joint_point is None:
+            break
     app.processEvents()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
