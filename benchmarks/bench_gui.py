@@ -91,6 +91,7 @@ def _measure(path: str, frames: int, scale: int) -> dict[str, float]:
     QTest.mouseRelease(vp, left, none, p)
     wait()
     release_ms = (time.perf_counter() - t0) * 1000.0
+    window.undo_stack.setClean()  # a scripted edit: nothing to save, so closing asks nothing
     window.close()
     window.deleteLater()
     app.processEvents()

@@ -118,6 +118,7 @@ def main(argv: list[str] | None = None) -> int:
     app.processEvents()
     _save(window, out / f"{args.prefix}-after.png")
     print(window.undo_stack.undoText(), file=sys.stderr)
+    window.undo_stack.setClean()  # a scripted edit: nothing to save, so closing asks nothing
     window.close()
     return 0
 
