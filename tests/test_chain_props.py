@@ -113,8 +113,10 @@ def test_random_masks_through_the_whole_chain(mask, data):
 def test_random_polygons_through_the_whole_chain(points, data):
     try:
         figure = figure_from_points(points)
-    except FigureError:
+        skeleton = build_skeleton(figure)
+    except FigureError as err:
+        # Needles thinner than the exact stage's grid (1/1024 px) are refused, with a message, never mangled.
+        assert str(err) and "\n" not in str(err)
         return
-    skeleton = build_skeleton(figure)
     skeleton.check()
     _check_one_rotation(skeleton, data)
