@@ -10,11 +10,14 @@ import argparse
 import datetime
 import importlib
 import pkgutil
+import re
 import sys
 from pathlib import Path
 
 from benchmarks.harness import Context, machine_description
 from medialedit.core.atomic import write_text_atomic
+
+ORDER = ["bench_boundary", "bench_skeleton", "bench_deform", "bench_gui", "bench_memory"]
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -30,7 +33,9 @@ def main(argv: list[str] | None = None) -> int:
         quick=args.quick,
     )
     package = importlib.import_module("benchmarks")
-    names = sorted(m.name for m in pkgutil.iter_modules(package.__path__) if m.name.startswith("bench_"))
+    found = {m.name for m in pkgutil.iter_modules(package.__path__) if m.name.startswith("bench_")}
+    # the stages in the order data flows through them, then anything else
+    names = [n for n in ORDER if n in found] + sorted(found - set(ORDER))
     lines = [
         "# Benchmark results",
         "",
@@ -48,9 +53,18 @@ def main(argv: list[str] | None = None) -> int:
         module = importlib.import_module(f"benchmarks.{name}")
         lines += module.run(ctx)
         lines.append("")
+    lines[6:6] = _targets_at_a_glance(lines)
     write_text_atomic(args.out, "\n".join(lines))
     print("\n".join(lines))
     return 0
+
+
+def _targets_at_a_glance(lines: list[str]) -> list[str]:
+    """The sections' target lines (those saying met or NOT met), gathered at the top of the report."""
+    picked = [ln.strip().lstrip("- ").strip() for ln in lines if "target" in ln.lower() and re.search(r"\bmet\b", ln)]
+    if not picked:
+        return []
+    return ["## Targets at a glance", "", *[f"- {ln}" for ln in picked], ""]
 
 
 if __name__ == "__main__":

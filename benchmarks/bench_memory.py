@@ -1,6 +1,6 @@
 """Peak memory at 8x: the whole chain (mask -> boundary -> skeleton -> one rotation) against medial_axis.
 
-Each measurement runs in a fresh process and reads its peak resident set size (``ru_maxrss``), so C++ memory
+Each measurement runs in a fresh process and reads its peak resident set size (``VmHWM``), so C++ memory
 (Boost's diagram, GEOS) counts too. The baseline is the same process with the imports done and the mask made.
 """
 
@@ -13,7 +13,7 @@ import sys
 from benchmarks.harness import table
 
 _PROGRAM = r"""
-import json, resource, sys
+import json, sys
 from benchmarks.harness import horse_mask
 from medialedit.core.boundary import trace_boundary
 from medialedit.core.skeleton import build_skeleton
@@ -30,7 +30,10 @@ elif what == "medial_axis":
     skimage.morphology.medial_axis(mask, return_distance=True)
 elif what == "skeletonize":
     skimage.morphology.skeletonize(mask)
-print(json.dumps(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0))
+# VmHWM, not ru_maxrss: Linux carries ru_maxrss over from the parent across exec, VmHWM starts afresh
+with open("/proc/self/status") as f:
+    hwm = next(int(line.split()[1]) for line in f if line.startswith("VmHWM:"))
+print(json.dumps(hwm / 1024.0))
 """
 
 

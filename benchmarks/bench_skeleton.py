@@ -60,7 +60,7 @@ def _repeats(ctx: Context, scale: int) -> tuple[int, int]:
 
 
 def run(ctx: Context) -> list[str]:
-    from skimage.morphology import medial_axis
+    from skimage.morphology import medial_axis, skeletonize
 
     rows = []
     total: dict[int, float] = {}
@@ -89,14 +89,15 @@ def run(ctx: Context) -> list[str]:
         t_graph = float(np.median(graph_times))
         reps, warm = _repeats(ctx, scale)
         t_medial = median_ms(lambda m=mask: medial_axis(m), reps, warm)
+        t_skeletonize = median_ms(lambda m=mask: skeletonize(m), reps, warm)
         total[scale] = t_total
         floor[scale] = t_medial / (t_boundary + t_bare)
         speedup[scale] = t_medial / t_total
         bare_ratio[scale] = t_build / t_bare
         rows.append([
             f"{scale}x", f"{mask.size / 1e6:.2f}", inp.n, sk.n_nodes, sk.n_edges, len(sk.points),
-            t_boundary, t_voronoi, t_graph, t_total, t_bare, t_medial,
-            f"{speedup[scale]:.1f}", f"{bare_ratio[scale]:.2f}",
+            t_boundary, t_voronoi, t_graph, t_total, t_bare, t_medial, t_skeletonize,
+            f"{speedup[scale]:.1f}", f"{t_skeletonize / t_total:.1f}", f"{bare_ratio[scale]:.2f}",
         ])
     lines = [
         "## Skeleton: image to exact skeleton (horse)",
@@ -104,13 +105,14 @@ def run(ctx: Context) -> list[str]:
         "`trace_boundary` + `build_skeleton` on the mask (nearest-neighbour upscaling); the Voronoi stage "
         "(input preparation, exact segment checks, Boost, read-back, classification, diagram checks) and the "
         "graph stage (chains, parabola sampling, radii), all run in turn within each repeat; "
-        "`medial_axis` on the same mask; the bare pyvoronoi run "
+        "`medial_axis` and `skeletonize` on the same mask; the bare pyvoronoi run "
         "on the same segments (AddSegment, Construct, GetVertices/GetEdges/GetCells).",
         "",
     ]
     lines += table(
         ["scale", "MP", "segments", "nodes", "edges", "samples", "boundary ms", "voronoi ms", "graph ms",
-         "total ms", "bare pyvoronoi ms", "medial_axis ms", "medial_axis / total", "(voronoi+graph) / bare"],
+         "total ms", "bare pyvoronoi ms", "medial_axis ms", "skeletonize ms", "medial_axis / total",
+         "skeletonize / total", "(voronoi+graph) / bare"],
         rows,
     )
     lines.append("")
