@@ -72,6 +72,11 @@ def normalize_figure(geom: BaseGeometry) -> Figure:
     return shapely.orient_polygons(result)
 
 
+def figure_covers(geom: BaseGeometry, x: float, y: float) -> bool:
+    """Whether the point (x, y) lies in the closed region ``geom`` (a figure or a part of one): a hit test."""
+    return bool(shapely.intersects_xy(geom, float(x), float(y)))
+
+
 def figure_rings(figure: Figure) -> list[np.ndarray]:
     """The rings of a figure as (n, 2) arrays without the repeated closing point, each outer ring
     followed by its holes."""

@@ -23,7 +23,7 @@ from PySide6.QtCore import QObject, Signal
 from medialedit.core.deform import Cut, resolve_joint, snap_joint
 from medialedit.core.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
-from medialedit.core.figure import figure_rings
+from medialedit.core.figure import figure_covers, figure_rings
 from medialedit.core.prune import prune
 from medialedit.core.skeleton import Side, SkeletonPoint
 from medialedit.gui.selection import Selection, far_node, same_point, same_side, selection_towards
@@ -223,7 +223,7 @@ class ViewerModel(QObject):
             return self.hover
         skeleton = self.document.skeleton
         nearest = skeleton.nearest_point(x, y)
-        inside = bool(self.document.figure.covers(_point(x, y)))
+        inside = bool(figure_covers(self.document.figure, x, y))
         joint_point = None
         if nearest.distance <= tolerance or (inside and self.selection is None):
             joint_point = self._pick_point(x, y)
@@ -245,7 +245,7 @@ class ViewerModel(QObject):
         if self.document is None or self.busy:
             return self.selection
         skeleton = self.document.skeleton
-        inside = self.document.figure.covers(_point(x, y))
+        inside = figure_covers(self.document.figure, x, y)
         if skeleton.nearest_point(x, y).distance <= tolerance or (inside and self.selection is None):
             self.select(x, y)
         elif self.selection is not None and inside:
@@ -355,10 +355,9 @@ class ViewerModel(QObject):
         shown = [i for i, s in enumerate(sel.sides) if self._is_shown(s)]
         if self._is_shown(joint.side) or not shown:
             return joint.side, (float(x), float(y))
-        here = _point(x, y)
         for i in shown:
             cut = self._cut_for(sel.targets[i])
-            if cut is not None and cut.moving.covers(here):
+            if cut is not None and figure_covers(cut.moving, x, y):
                 return cut.joint.side, sel.targets[i]
         i = sel.side_index if sel.side_index in shown else shown[0]
         return sel.sides[i], sel.targets[i]
@@ -508,12 +507,6 @@ class ViewerModel(QObject):
         self.selection_changed.emit()
         self.hover_changed.emit()
         self.preview_changed.emit()
-
-
-def _point(x: float, y: float):
-    from shapely.geometry import Point
-
-    return Point(x, y)
 
 
 __all__ = [

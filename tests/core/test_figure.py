@@ -5,7 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from medialedit.core.errors import FigureError
-from medialedit.core.figure import MAX_COORDINATE, figure_from_points, figure_rings, normalize_figure
+from medialedit.core.figure import MAX_COORDINATE, figure_covers, figure_from_points, figure_rings, normalize_figure
 
 
 def test_square_with_collinear_and_repeated_points_is_cleaned():
@@ -62,3 +62,9 @@ def test_random_outlines_give_valid_figures_or_a_clear_refusal(points):
     assert fig.is_valid and fig.area > 0
     # Repair never invents area beyond the outline's own extent.
     assert fig.difference(shapely.MultiPoint(points).convex_hull.buffer(1e-9)).area < 1e-6
+
+
+def test_figure_covers_is_a_closed_hit_test():
+    ring = shapely.box(0, 0, 10, 10).difference(shapely.box(4, 4, 6, 6))
+    assert figure_covers(ring, 1, 1) and figure_covers(ring, 0, 5) and figure_covers(ring, 4, 5)
+    assert not figure_covers(ring, 5, 5) and not figure_covers(ring, 11, 5)
