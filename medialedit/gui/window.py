@@ -409,21 +409,13 @@ class MainWindow(ActionsMixin, QMainWindow):
         """A closed hand-drawn polygon becomes the figure (repaired by the core, or refused with a message)."""
         if self.busy:
             return
-        old = self.model.document
         size = self.model.draw_size()
-
-        def work():
-            t0 = time.perf_counter()
-            doc = EditDocument.from_polygon(points, size=size)
-            return doc, (time.perf_counter() - t0) * 1000.0
-
-        def done(result):
-            doc, ms = result
-            self.show_document(doc, rebuild_ms=ms)
-            self.undo_stack.push(DocumentCommand(self, old, doc, f"Draw polygon of {len(points)} vertices"))
-            self.set_mode(Mode.ROTATE)
-
-        self.jobs.start(work, done, lambda err: self._failed(err, "Drawing"))
+        self._replace_document(
+            lambda: EditDocument.from_polygon(points, size=size),
+            f"Draw polygon of {len(points)} vertices",
+            "Drawing",
+            then=lambda: self.set_mode(Mode.ROTATE),
+        )
 
     def binarize(self, threshold: float | None, invert: bool) -> None:
         """Trace the source image again with other mask options (undoable; the rotations start afresh)."""
@@ -432,21 +424,31 @@ class MainWindow(ActionsMixin, QMainWindow):
             return
         options = MaskOptions(threshold=threshold, invert=invert)
         path = old.source.path
+        t = "auto" if threshold is None else f"{threshold:g}"
+        self._replace_document(
+            lambda: EditDocument.from_image(path, mask_options=options),
+            f"Binarize (threshold {t}{', inverted' if invert else ''})",
+            "Binarization",
+        )
+
+    def _replace_document(self, build, label: str, what: str, then=None) -> None:
+        """Build a new document off the UI thread, show it and push an undoable entry ``label``; a failure
+        becomes a message box about ``what`` and leaves the document as it was."""
+        old = self.model.document
 
         def work():
             t0 = time.perf_counter()
-            doc = EditDocument.from_image(path, mask_options=options)
+            doc = build()
             return doc, (time.perf_counter() - t0) * 1000.0
 
         def done(result):
             doc, ms = result
             self.show_document(doc, rebuild_ms=ms)
-            t = "auto" if threshold is None else f"{threshold:g}"
-            self.undo_stack.push(
-                DocumentCommand(self, old, doc, f"Binarize (threshold {t}{', inverted' if invert else ''})")
-            )
+            self.undo_stack.push(DocumentCommand(self, old, doc, label))
+            if then is not None:
+                then()
 
-        self.jobs.start(work, done, lambda err: self._failed(err, "Binarization"))
+        self.jobs.start(work, done, lambda err: self._failed(err, what))
 
     def undo(self) -> None:
         if not self.busy and self.undo_stack.canUndo():
