@@ -10,7 +10,6 @@ import struct
 import subprocess
 import sys
 import zlib
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -185,12 +184,12 @@ def test_hole_touching_the_outer_boundary_at_one_point():
     mask[25:35, 25:35][np.eye(10, dtype=bool)] = False  # ... reaching the outside along a diagonal line
     mask[35, 35] = False
     boundary, skeleton = _chain(mask)
-    holes4, _ = ndimage.label(~mask)
     assert boundary.figure.is_valid
     # Background is 4-connected, so the diagonal cut does not join the hole to the outside.
     assert boundary.holes == 1 and skeleton.cycle_count() == 1
-    for r, c in zip(*np.nonzero(mask), strict=True):
-        assert boundary.figure.buffer(1e-9).contains(shapely.Point(c, r)) or boundary.dropped_pixels
+    # Separation: every figure pixel centre lies in the closed polygon.
+    rows, cols = np.nonzero(mask)
+    assert shapely.intersects_xy(boundary.figure, cols.astype(float), rows.astype(float)).all()
 
 
 def test_thousands_of_tiny_components():
@@ -341,6 +340,6 @@ def test_export_into_a_missing_or_read_only_folder_is_one_line(tmp_path, capsys,
 def test_paths_are_unicode_safe(tmp_path, capsys):
     src = tmp_path / "диск со пробелом.png"
     src.write_bytes(_png_bytes(_disc_image()))
-    code, out, err = _run_cli(["boundary", str(src)], capsys)
+    code, out, err = _run_cli(["boundary", str(src), "--json", str(tmp_path / "фигура.json")], capsys)
     assert code == 0, err
-    assert Path(src).exists()
+    assert "components: 1" in out and (tmp_path / "фигура.json").stat().st_size > 0
