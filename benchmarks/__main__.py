@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from benchmarks.harness import Context, machine_description
-from medialedit.core.atomic import write_text_atomic
+from medialedit.core.files import write_text_atomic
 
 ORDER = ["bench_boundary", "bench_skeleton", "bench_deform", "bench_gui", "bench_memory"]
 

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from benchmarks.harness import Context, median_ms, table, verdict
-from medialedit.core.boundary import trace_boundary
-from medialedit.core.image import SourceImage, figure_mask
+from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.raster.image import SourceImage, figure_mask
 
 TARGET_RATIO = 0.1
 TARGET_SCALE = 4

@@ -3,7 +3,7 @@
 Three PNGs, one per step of the method (/work/shared/reference/method.md), all computed by the project's own core:
 
 - ``step1-boundary.png``: a small synthetic raster as lattice points, the triangulated lattice (diagonal rule), the
-  boundary corridor and the minimal-perimeter polygon of :func:`medialedit.core.boundary.trace_boundary`;
+  boundary corridor and the minimal-perimeter polygon of :func:`medialedit.core.raster.boundary.trace_boundary`;
 - ``step2-skeleton.png``: the horse with its full skeleton, the pruned one coloured by radius, its vertices and a
   few inscribed circles;
 - ``step3-rotation.png``: one rotation of the hand's thumb: the cut (joint O, circle S(O), tangent points C1 and
@@ -29,13 +29,13 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as a script from a checkout, without installing
     sys.path.insert(0, str(ROOT))
 
-from medialedit.core.atomic import write_atomic  # noqa: E402
-from medialedit.core.boundary import trace_boundary  # noqa: E402
-from medialedit.core.deform import cut_fragment, resolve_joint  # noqa: E402
-from medialedit.core.geometry import rotate_geometry, rotate_points  # noqa: E402
-from medialedit.core.image import figure_mask, read_image  # noqa: E402
-from medialedit.core.prune import prune  # noqa: E402
-from medialedit.core.skeleton import Skeleton, build_skeleton  # noqa: E402
+from medialedit.core.deform.cut import cut_fragment, resolve_joint  # noqa: E402
+from medialedit.core.files import write_atomic  # noqa: E402
+from medialedit.core.medial.prune import prune  # noqa: E402
+from medialedit.core.medial.skeleton import Skeleton, build_skeleton  # noqa: E402
+from medialedit.core.raster.boundary import trace_boundary  # noqa: E402
+from medialedit.core.raster.image import figure_mask, read_image  # noqa: E402
+from medialedit.core.shape.geometry import rotate_geometry, rotate_points  # noqa: E402
 
 OUT = ROOT / "docs" / "figures"
 SS = 4  # supersampling factor

@@ -27,7 +27,7 @@ HERE = Path(__file__).resolve().parent
 SUPERSAMPLE = 4
 
 sys.path.insert(0, str(HERE.parent))  # run from a checkout without installing
-from medialedit.core.atomic import write_atomic  # noqa: E402  (every file goes through the atomic writer)
+from medialedit.core.files import write_atomic  # noqa: E402  (every file goes through the atomic writer)
 
 
 # ----------------------------------------------------------------------------------------------- geometry

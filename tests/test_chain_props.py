@@ -15,12 +15,12 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy import ndimage
 
-from medialedit.core.boundary import trace_boundary
-from medialedit.core.deform import cut_fragment, resolve_joint
+from medialedit.core.deform.cut import cut_fragment, resolve_joint
 from medialedit.core.errors import FigureError, MedialEditError
-from medialedit.core.figure import figure_from_points
-from medialedit.core.geometry import rotation_matrix
-from medialedit.core.skeleton import build_skeleton
+from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.shape.figure import figure_from_points
+from medialedit.core.shape.geometry import rotation_matrix
 
 TOL = 1e-6
 

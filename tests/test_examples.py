@@ -138,7 +138,7 @@ def test_make_examples_regenerates_the_committed_images(tmp_path):
 # ------------------------------------------------------------------------------------------ through the core
 @pytest.mark.parametrize("name", ALL)
 def test_example_reads_and_masks_like_the_pixels_say(name):
-    image_mod = pytest.importorskip("medialedit.core.image")
+    image_mod = pytest.importorskip("medialedit.core.raster.image")
     img = image_mod.read_image(str(EXAMPLES / name))
     oracle = oracle_mask(name)
     assert (img.height, img.width) == oracle.shape
@@ -155,8 +155,8 @@ def test_example_reads_and_masks_like_the_pixels_say(name):
 
 @pytest.mark.parametrize("name", ALL)
 def test_traced_boundary_has_one_component_and_the_holes(name):
-    image_mod = pytest.importorskip("medialedit.core.image")
-    boundary_mod = pytest.importorskip("medialedit.core.boundary")
+    image_mod = pytest.importorskip("medialedit.core.raster.image")
+    boundary_mod = pytest.importorskip("medialedit.core.raster.boundary")
     mask = image_mod.figure_mask(image_mod.read_image(str(EXAMPLES / name)))
     b = boundary_mod.trace_boundary(mask)
     assert b.components == 1
@@ -198,7 +198,7 @@ def test_suggested_joint_lies_on_the_medial_axis_inside_the_figure(name, rot):
 
 @pytest.mark.parametrize(("name", "rot"), SUGGESTED, ids=[f"{n}-{i}" for i, (n, _) in enumerate(SUGGESTED)])
 def test_suggested_rotation_works_and_moves_the_limb(name, rot):
-    document = pytest.importorskip("medialedit.core.document")
+    document = pytest.importorskip("medialedit.core.edit.document")
     x, y, tx, ty, angle = rot
     doc = document.EditDocument.from_image(str(EXAMPLES / name))
     before = doc.figure
@@ -227,7 +227,7 @@ def _run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess:
 
 
 def test_bend_limb_script_bends_the_horse(tmp_path):
-    pytest.importorskip("medialedit.core.document")
+    pytest.importorskip("medialedit.core.edit.document")
     out = tmp_path / "deep" / "bent.png"
     done = _run("bend_limb.py", str(EXAMPLES / "horse.png"), "-o", str(out), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
@@ -243,7 +243,7 @@ def test_bend_limb_script_bends_the_horse(tmp_path):
 
 
 def test_bend_limb_script_default_output_and_explicit_rotation(tmp_path):
-    pytest.importorskip("medialedit.core.document")
+    pytest.importorskip("medialedit.core.edit.document")
     x, y, tx, ty, angle = suggestions()["hand.png"][0]
     done = _run("bend_limb.py", str(EXAMPLES / "hand.png"), "--rotate", f"{x:g},{y:g},{tx:g},{ty:g},{angle:g}",
                 cwd=tmp_path)
@@ -253,7 +253,7 @@ def test_bend_limb_script_default_output_and_explicit_rotation(tmp_path):
 
 
 def test_bend_limb_script_refuses_a_joint_off_the_figure(tmp_path):
-    pytest.importorskip("medialedit.core.document")
+    pytest.importorskip("medialedit.core.edit.document")
     out = tmp_path / "bent.png"
     done = _run("bend_limb.py", str(EXAMPLES / "horse.png"), "--rotate", "5,5,10,10,30", "-o", str(out),
                 cwd=tmp_path)
@@ -263,8 +263,8 @@ def test_bend_limb_script_refuses_a_joint_off_the_figure(tmp_path):
 
 
 def test_replay_session_script_matches_editing_in_process(tmp_path):
-    document = pytest.importorskip("medialedit.core.document")
-    render = pytest.importorskip("medialedit.core.render")
+    document = pytest.importorskip("medialedit.core.edit.document")
+    export = pytest.importorskip("medialedit.core.output.export")
     out = tmp_path / "replayed.png"
     session = tmp_path / "horse.session"
     done = _run("replay_session.py", str(EXAMPLES / "horse.png"), "-o", str(out), "--session", str(session),
@@ -279,12 +279,12 @@ def test_replay_session_script_matches_editing_in_process(tmp_path):
     for rot in suggestions()["horse.png"][:2]:
         doc.apply(document.Rotation(*rot))
     direct = tmp_path / "direct.png"
-    render.export_png(doc, str(direct))
+    export.export_png(doc, str(direct))
     assert np.array_equal(np.asarray(Image.open(direct).convert("L")), replayed)
 
 
 def test_bend_limb_script_moves_the_colour_texture_with_the_limb(tmp_path):
-    pytest.importorskip("medialedit.core.document")
+    pytest.importorskip("medialedit.core.edit.document")
     out = tmp_path / "lizard.png"
     done = _run("bend_limb.py", str(EXAMPLES / "lizard.png"), "-o", str(out), cwd=tmp_path)
     assert done.returncode == 0, done.stderr
@@ -303,7 +303,7 @@ def test_bend_limb_script_moves_the_colour_texture_with_the_limb(tmp_path):
 
 
 def test_a_joint_on_a_scissors_ring_is_refused_as_the_readme_says():
-    document = pytest.importorskip("medialedit.core.document")
+    document = pytest.importorskip("medialedit.core.edit.document")
     errors = pytest.importorskip("medialedit.core.errors")
     mask = oracle_mask("scissors.png")
     skel, dist = medial_axis(mask, return_distance=True)

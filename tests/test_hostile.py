@@ -18,11 +18,11 @@ from PIL import Image
 from scipy import ndimage
 
 from medialedit.cli import main
-from medialedit.core.boundary import trace_boundary
-from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, FigureError, MedialEditError
-from medialedit.core.export import export_png
-from medialedit.core.skeleton import build_skeleton
+from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.output.export import export_png
+from medialedit.core.raster.boundary import trace_boundary
 
 SENTINEL = b"an earlier result that must survive"
 

@@ -21,9 +21,9 @@ from medialedit.cli.common import (
     load_figure,
     write_json,
 )
-from medialedit.core.figure import figure_rings
-from medialedit.core.jsondoc import figure_json
-from medialedit.core.svg import SvgDocument
+from medialedit.core.output.jsondoc import figure_json
+from medialedit.core.output.svg import SvgDocument
+from medialedit.core.shape.figure import figure_rings
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

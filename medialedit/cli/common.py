@@ -33,14 +33,14 @@ from typing import TextIO
 
 import numpy as np
 
-from medialedit.core.atomic import write_text_atomic
-from medialedit.core.boundary import Boundary, trace_boundary
-from medialedit.core.image import MAX_PIXELS, MaskOptions, SourceImage, read_image
+from medialedit.core.files import write_text_atomic
+from medialedit.core.raster.boundary import Boundary, trace_boundary
+from medialedit.core.raster.image import MAX_PIXELS, MaskOptions, SourceImage, read_image
 
 
 def add_mask_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--threshold``, ``--invert``, ``--min-speck`` and ``--max-pixels`` (see
-    :func:`medialedit.core.image.figure_mask` and :func:`~medialedit.core.image.read_image`)."""
+    :func:`medialedit.core.raster.image.figure_mask` and :func:`~medialedit.core.raster.image.read_image`)."""
     group = parser.add_argument_group("mask options")
     group.add_argument(
         "--threshold",
@@ -94,7 +94,7 @@ def load_figure(
     return source, mask, boundary
 
 
-#: What the user is told about dropped and filled pixels (see :class:`~medialedit.core.boundary.Boundary`).
+#: What the user is told about dropped and filled pixels (see :class:`~medialedit.core.raster.boundary.Boundary`).
 DROPPED_ADVICE = (
     "parts of zero width: isolated pixels and straight one-pixel lines; upsample the image to keep them"
 )

@@ -15,9 +15,9 @@ import math
 import sys
 
 from medialedit.cli.common import Timer, add_mask_options, mask_options
-from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
-from medialedit.core.export import export_gif, export_json, export_png, export_svg
+from medialedit.core.output.export import export_gif, export_json, export_png, export_svg
 
 
 def parse_rotation(text: str) -> Rotation:

@@ -17,11 +17,11 @@ import math
 import numpy as np
 
 from medialedit.cli.common import Timer, add_mask_options, load_figure, print_dropped, write_json
-from medialedit.core.figure import figure_rings
-from medialedit.core.jsondoc import figure_json, skeleton_json
-from medialedit.core.prune import prune
-from medialedit.core.skeleton import build_skeleton
-from medialedit.core.svg import SvgDocument
+from medialedit.core.medial.prune import prune
+from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.output.jsondoc import figure_json, skeleton_json
+from medialedit.core.output.svg import SvgDocument
+from medialedit.core.shape.figure import figure_rings
 
 
 def _eps(text: str) -> float:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from medialedit.core.atomic import write_atomic
+from medialedit.core.files import write_atomic
 
 REPO_EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

@@ -6,7 +6,7 @@ from typing import TYPE_CHECKING
 
 from PySide6.QtGui import QUndoCommand
 
-from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.edit.document import EditDocument, Rotation
 
 if TYPE_CHECKING:
     from medialedit.gui.window import MainWindow

@@ -1,6 +1,6 @@
 """The viewer model of the editor: everything the window shows and the user is doing, without any widget.
 
-It holds the :class:`~medialedit.core.document.EditDocument`, the layer switches, the pruning threshold and the
+It holds the :class:`~medialedit.core.edit.document.EditDocument`, the layer switches, the pruning threshold and the
 edges it keeps, the selected joint and side, the hover state, the polygon being drawn and the live preview of a
 drag. Views listen to its Qt signals (QtCore only) and draw it; it is tested without a window.
 
@@ -20,12 +20,12 @@ from enum import Enum
 import numpy as np
 from PySide6.QtCore import QObject, Signal
 
-from medialedit.core.deform import Cut, resolve_joint, snap_joint
-from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.deform.cut import Cut, resolve_joint, snap_joint
+from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
-from medialedit.core.figure import figure_covers, figure_rings
-from medialedit.core.prune import prune
-from medialedit.core.skeleton import Side, SkeletonPoint
+from medialedit.core.medial.prune import prune
+from medialedit.core.medial.skeleton import Side, SkeletonPoint
+from medialedit.core.shape.figure import figure_covers, figure_rings
 from medialedit.gui.selection import Selection, far_node, same_point, same_side, selection_towards
 from medialedit.gui.selection import side_index as _side_index
 

@@ -32,7 +32,7 @@ def _wait(app, window, timeout: float = 60.0) -> None:
 def _save(widget, path: Path) -> None:
     from PySide6.QtCore import QBuffer, QIODevice
 
-    from medialedit.core.atomic import write_atomic
+    from medialedit.core.files import write_atomic
 
     buf = QBuffer()
     buf.open(QIODevice.OpenModeFlag.WriteOnly)

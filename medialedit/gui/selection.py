@@ -12,9 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from medialedit.core.deform import Joint, resolve_joint
+from medialedit.core.deform.cut import Joint, resolve_joint
 from medialedit.core.errors import DeformationError
-from medialedit.core.skeleton import Side, Skeleton, SkeletonPoint
+from medialedit.core.medial.skeleton import Side, Skeleton, SkeletonPoint
 
 
 @dataclass(frozen=True)

@@ -26,10 +26,11 @@ from PySide6.QtWidgets import (
     QScrollArea,
 )
 
-from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import MedialEditError
-from medialedit.core.image import MaskOptions
-from medialedit.core.render import export_png, export_svg, render
+from medialedit.core.output.export import export_png, export_svg
+from medialedit.core.output.render import render
+from medialedit.core.raster.image import MaskOptions
 from medialedit.gui.canvas import Canvas
 from medialedit.gui.commands import DocumentCommand, RotateCommand, rotation_text
 from medialedit.gui.jobs import JobRunner

@@ -2,8 +2,8 @@ import os
 
 import pytest
 
-from medialedit.core.atomic import write_atomic, write_text_atomic
 from medialedit.core.errors import MedialEditError
+from medialedit.core.files import write_atomic, write_text_atomic
 
 
 def test_write_replaces_whole_file_and_leaves_no_temporary(tmp_path):

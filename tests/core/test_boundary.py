@@ -15,9 +15,9 @@ from hypothesis.extra.numpy import arrays
 from scipy.spatial import ConvexHull
 from skimage import data
 
-from medialedit.core.boundary import trace_boundary
 from medialedit.core.errors import FigureError
-from medialedit.core.figure import normalize_figure
+from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.shape.figure import normalize_figure
 from tests.core._masks import (
     centres,
     clean_mask,

@@ -1,4 +1,4 @@
-"""The rotation of a fragment at a joint (medialedit.core.deform), checked against analytic rotations.
+"""The rotation of a fragment at a joint (medialedit.core.deform.cut), checked against analytic rotations.
 
 Oracles: rectangles turned with explicit cos/sin in the screen convention, pixel grids tested by hand-written
 inside-rectangle tests, shapely areas of the analytic pieces, and the skeleton's own samples.
@@ -15,7 +15,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon, box
 
-from medialedit.core.deform import (
+from medialedit.core.deform.cut import (
     Cut,
     Joint,
     choose_side,
@@ -27,8 +27,8 @@ from medialedit.core.deform import (
     split_at,
 )
 from medialedit.core.errors import DeformationError, SkeletonError
-from medialedit.core.figure import figure_from_points
-from medialedit.core.skeleton import build_skeleton
+from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.shape.figure import figure_from_points
 
 
 def t_shape(arm_half: int = 10, arm_end: int = 180, body: tuple[int, int, int, int] = (20, 20, 100, 100)):

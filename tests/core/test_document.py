@@ -11,11 +11,11 @@ import shapely
 from PIL import Image
 from skimage import data
 
-from medialedit.core.boundary import trace_boundary
-from medialedit.core.deform import Cut
-from medialedit.core.document import SESSION_VERSION, EditDocument, Rotation
+from medialedit.core.deform.cut import Cut
+from medialedit.core.edit.document import SESSION_VERSION, EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError, SessionError, SkeletonError
-from medialedit.core.image import MaskOptions
+from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.raster.image import MaskOptions
 
 TEE = [(20, 20), (100, 20), (100, 50), (180, 50), (180, 70), (100, 70), (100, 100), (20, 100)]
 

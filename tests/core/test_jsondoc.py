@@ -3,9 +3,9 @@ import json
 import numpy as np
 import shapely
 
-from medialedit.core.jsondoc import figure_json, skeleton_json
-from medialedit.core.prune import prune
-from medialedit.core.skeleton import build_skeleton
+from medialedit.core.medial.prune import prune
+from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.output.jsondoc import figure_json, skeleton_json
 
 
 def test_figure_block_counts_rings_and_pixels():

@@ -8,10 +8,10 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from medialedit.core.boundary import trace_boundary
-from medialedit.core.prune import prune
-from medialedit.core.reconstruct import reconstruct
-from medialedit.core.skeleton import build_skeleton
+from medialedit.core.medial.prune import prune
+from medialedit.core.medial.reconstruct import reconstruct
+from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.raster.boundary import trace_boundary
 from tests.core import _masks
 
 

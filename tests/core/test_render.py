@@ -17,10 +17,10 @@ from PIL import Image
 from scipy import ndimage
 from skimage import data
 
-from medialedit.core import render as rendering
-from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import MedialEditError
-from medialedit.core.render import render, render_preview
+from medialedit.core.output import render as rendering
+from medialedit.core.output.render import render, render_preview
 
 BG = (226, 214, 186)
 H, W = 200, 260

@@ -7,7 +7,7 @@ import pytest
 import shapely
 
 from medialedit.core.errors import SkeletonError
-from medialedit.core.skeleton import CHORD_TOLERANCE, build_skeleton
+from medialedit.core.medial.skeleton import CHORD_TOLERANCE, build_skeleton
 
 
 def _radius_ok(sk, figure) -> None:
@@ -196,7 +196,7 @@ def test_snap_chooses_a_node_only_within_the_radius():
 
 def _dense_skeleton(sk, step: float = 0.01) -> np.ndarray:
     """Points every ``step`` px along the true pieces (parabolas from focus and directrix)."""
-    from medialedit.core._parabola import sample_arcs
+    from medialedit.core.medial.parabola import sample_arcs
 
     out = [sk.nodes]
     for q in range(len(sk.piece_edge)):
@@ -243,7 +243,7 @@ def test_nearest_point_is_the_true_nearest():
     ],
 )
 def test_touching_rings(fig, components, cycles):
-    from medialedit.core.reconstruct import reconstruct
+    from medialedit.core.medial.reconstruct import reconstruct
 
     assert fig.is_valid
     sk = build_skeleton(fig)

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 import shapely
 
-from medialedit.core import voronoi
 from medialedit.core.errors import FigureError
-from medialedit.core.voronoi import MAX_SCALED, SCALE, prepare_input, segment_problems, voronoi_diagram
+from medialedit.core.medial import voronoi
+from medialedit.core.medial.segments import MAX_SCALED, SCALE, prepare_input, segment_problems
+from medialedit.core.medial.voronoi import voronoi_diagram
 
 
 def _segs(*pairs):

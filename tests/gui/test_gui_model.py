@@ -15,12 +15,12 @@ from hypothesis import given
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
-from medialedit.core.deform import Joint, choose_side, rotate_fragment, snap_joint
-from medialedit.core.document import EditDocument, Rotation
+from medialedit.core.deform.cut import Joint, choose_side, rotate_fragment, snap_joint
+from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
-from medialedit.core.geometry import rotate_points
-from medialedit.core.prune import prune
-from medialedit.core.skeleton import build_skeleton
+from medialedit.core.medial.prune import prune
+from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.shape.geometry import rotate_points
 from medialedit.gui.model import LAYERS, Mode, ViewerModel, mouse_angle, snap_angle, wrap_angle
 from tests.gui._gui import same_figure
 
@@ -247,7 +247,7 @@ def test_a_spur_named_by_the_core_gives_way_to_a_shown_side():
     ring = shapely.orient_polygons(
         shapely.Point(60, 60).buffer(50, 64).difference(shapely.Point(60, 60).buffer(25, 64))
     )
-    from medialedit.core.figure import normalize_figure
+    from medialedit.core.shape.figure import normalize_figure
 
     ring = normalize_figure(ring)
     sk = build_skeleton(ring)

@@ -17,9 +17,9 @@ from PySide6.QtCore import QEvent, QMimeData, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QDropEvent, QMouseEvent, QWheelEvent
 from PySide6.QtWidgets import QApplication, QFileDialog
 
-from medialedit.core.document import EditDocument, Rotation
-from medialedit.core.figure import figure_from_points
-from medialedit.core.render import export_png, export_svg
+from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.output.export import export_png, export_svg
+from medialedit.core.shape.figure import figure_from_points
 from medialedit.gui.model import Mode
 from tests.gui._gui import JOINT, TIP, drag, left, open_and_wait, same_figure, scene_point, view_point, wait_idle
 
@@ -163,7 +163,7 @@ def test_numeric_angle_apply(qtbot, window, t_png, messages):
     wait_idle(qtbot, window)
     assert len(doc.operations) == 1 and doc.operations[0].angle == 30.0
     oracle = EditDocument.from_image(t_png)
-    from medialedit.core.deform import Joint, rotate_fragment
+    from medialedit.core.deform.cut import Joint, rotate_fragment
 
     expected = rotate_fragment(oracle.skeleton, Joint(sel.joint_point, sel.side), 30.0)
     assert same_figure(doc.figure, expected)
@@ -362,7 +362,7 @@ def test_zoom_pan_fit_and_layers(qtbot, window, t_png):
     window.panel.layer_boxes["circles"].setChecked(True)
     assert canvas.circles_item.isVisible() and window.layer_actions["circles"].isChecked()
     # the pruning slider updates the shown skeleton live
-    from medialedit.core.prune import prune
+    from medialedit.core.medial.prune import prune
 
     window.panel.eps_slider.setValue(80)
     doc = window.model.document

@@ -9,9 +9,9 @@ import shapely
 from PySide6.QtCore import QPoint, QSettings, Qt, QTimer
 from PySide6.QtWidgets import QApplication
 
-from medialedit.core.document import EditDocument
-from medialedit.core.geometry import rotate_points
-from medialedit.core.image import MaskOptions
+from medialedit.core.edit.document import EditDocument
+from medialedit.core.raster.image import MaskOptions
+from medialedit.core.shape.geometry import rotate_points
 from tests.gui._gui import (
     BACKGROUND,
     JOINT,

@@ -30,9 +30,9 @@ from PySide6.QtGui import QPixmap, QUndoCommand
 from PySide6.QtWidgets import QApplication, QFileDialog, QGraphicsItem
 from shiboken6 import isValid
 
-from medialedit.core.deform import Cut
-from medialedit.core.document import EditDocument
-from medialedit.core.geometry import rotate_points
+from medialedit.core.deform.cut import Cut
+from medialedit.core.edit.document import EditDocument
+from medialedit.core.shape.geometry import rotate_points
 from medialedit.gui import jobs as jobs_module
 from medialedit.gui.app import REPO_EXAMPLES, default_example
 from medialedit.gui.model import MAX_CUTS, ViewerModel

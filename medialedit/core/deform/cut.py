@@ -6,7 +6,7 @@ perpendiculars from O). The polyline C1-O-C2 cuts the figure in two: the moving 
 fragment and the rest. A rotation by ``angle`` gives ``union(rest, rotate(M_s, O, angle), S(O))``.
 
 Coordinates are image coordinates (x = column, y = row, pixel centres at integers); angles are degrees,
-positive = counter-clockwise as seen on screen (see :mod:`medialedit.core.geometry`).
+positive = counter-clockwise as seen on screen (see :mod:`medialedit.core.shape.geometry`).
 """
 
 from __future__ import annotations
@@ -21,11 +21,11 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.errors import DeformationError, SkeletonError
-from medialedit.core.figure import Figure, normalize_figure
-from medialedit.core.geometry import disk, rotate_geometry, rotate_points
+from medialedit.core.shape.figure import Figure, normalize_figure
+from medialedit.core.shape.geometry import disk, rotate_geometry, rotate_points
 
 if TYPE_CHECKING:  # only for type hints: the skeleton module is imported by the caller
-    from medialedit.core.skeleton import Side, Skeleton, SkeletonPoint
+    from medialedit.core.medial.skeleton import Side, Skeleton, SkeletonPoint
 
 #: Inscribed circles smaller than this (px) cannot serve as a joint: nothing of width is cut off there.
 MIN_JOINT_RADIUS = 0.5

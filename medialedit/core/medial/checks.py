@@ -1,4 +1,4 @@
-"""The invariants of a :class:`~medialedit.core.skeleton.Skeleton`, checked on demand (tests, soak runs)."""
+"""The invariants of a :class:`~medialedit.core.medial.skeleton.Skeleton`, checked on demand (tests, soak runs)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import shapely
 
 from medialedit.core.errors import SkeletonError
-from medialedit.core.voronoi import _point_segment_distance
+from medialedit.core.medial.voronoi import _point_segment_distance
 
 #: Relative tolerance of radii against the distances to their sites (and of equidistance).
 RADIUS_RTOL = 1e-6

@@ -2,7 +2,7 @@
 
 Pixel centres are the lattice points (x = column, y = row); black = figure (mask True), white = background.
 The lattice is triangulated with the diagonal rule of method.md (figure 8-connected, background
-4-connected, see :mod:`medialedit.core._lattice`); the two-coloured triangles form one closed corridor per
+4-connected, see :mod:`medialedit.core.raster.lattice`); the two-coloured triangles form one closed corridor per
 ring, and in each corridor the closed polyline of minimal length is found by a funnel (string-pulling) pass
 that starts and ends at the corridor's extreme point (its topmost, then leftmost black point for an outer
 ring, white point for a hole), which is always a vertex of the minimal-perimeter polygon. The vertices are
@@ -32,8 +32,8 @@ import shapely
 from scipy import ndimage
 from shapely.geometry import MultiPolygon, Polygon
 
-from medialedit.core import _lattice
 from medialedit.core.errors import FigureError
+from medialedit.core.raster import lattice as _lattice
 
 Figure = Polygon | MultiPolygon
 

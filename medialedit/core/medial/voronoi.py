@@ -15,7 +15,7 @@ repeated. One bad spot can corrupt the diagram far from it. So this module
    bounding boxes, then integer orientation tests in int64 (pyvoronoi's own validators only compare bounding
    boxes and flag parallel axis-aligned segments falsely). An integer figure that fails is repaired once by the
    rounding path above; input that still fails is refused with
-   :class:`~medialedit.core.errors.SkeletonError`. (Steps 1 and 2 live in :mod:`medialedit.core._segments`.)
+   :class:`~medialedit.core.errors.SkeletonError`. (Steps 1 and 2 live in :mod:`medialedit.core.medial.segments`.)
 3. constructs the diagram, reads its vertices, edges and cells back into numpy arrays, keeps the primary finite
    edges inside the figure (secondary edges, between a segment and its own endpoint, and infinite edges are
    dropped), and checks the result (:func:`_check_diagram`): every kept vertex finite, inside the figure (or on
@@ -41,15 +41,8 @@ import pyvoronoi
 import shapely
 import shapely.affinity
 
-from medialedit.core._segments import (  # noqa: F401 - the public names of the input stage live here too
-    MAX_SCALED,
-    SCALE,
-    SCALE_BITS,
-    SegmentInput,
-    prepare_input,
-    segment_problems,
-)
 from medialedit.core.errors import SkeletonError
+from medialedit.core.medial.segments import SegmentInput, prepare_input
 
 # Boost's source categories of cells (pyvoronoi's numbering).
 _START_POINT = 1

@@ -36,7 +36,7 @@ def prune(skeleton, eps: float = 1.5) -> np.ndarray:
 
     Parameters
     ----------
-    skeleton : a :class:`~medialedit.core.skeleton.Skeleton`.
+    skeleton : a :class:`~medialedit.core.medial.skeleton.Skeleton`.
     eps : pixels; end branches whose removal moves the union of circles by less than this (by the bound in
         the module docstring) are removed, one after another. ``eps <= 0`` keeps everything.
     """

@@ -29,9 +29,9 @@ import shapely
 from scipy import ndimage
 from shapely.geometry.base import BaseGeometry
 
-from medialedit.core.deform import Cut, reduce_angle
+from medialedit.core.deform.cut import Cut, reduce_angle
 from medialedit.core.errors import MedialEditError
-from medialedit.core.geometry import rotate_geometry, rotate_points
+from medialedit.core.shape.geometry import rotate_geometry, rotate_points
 
 #: Sub-samples per pixel side for antialiased edges.
 SUPERSAMPLE = 4
@@ -385,16 +385,8 @@ def render_preview(
     return render_figure(document, cut.figure_at(angle_deg), motions, antialias=antialias, background=background)
 
 
-# The contract lists the exports beside render; they live in medialedit.core.export (imported last: it uses
-# this module).
-from medialedit.core.export import export_gif, export_json, export_png, export_svg  # noqa: E402
-
 __all__ = [
     "Motion",
-    "export_gif",
-    "export_json",
-    "export_png",
-    "export_svg",
     "map_back",
     "render",
     "render_figure",

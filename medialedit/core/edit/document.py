@@ -22,14 +22,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from shapely.errors import GEOSException
 
-from medialedit.core.atomic import write_text_atomic
-from medialedit.core.deform import Cut, check_angle, cut_fragment, reduce_angle, resolve_joint
+from medialedit.core.deform.cut import Cut, check_angle, cut_fragment, reduce_angle, resolve_joint
 from medialedit.core.errors import DeformationError, MedialEditError, SessionError
-from medialedit.core.figure import Figure, figure_from_points
-from medialedit.core.skeleton import Skeleton, build_skeleton
+from medialedit.core.files import write_text_atomic
+from medialedit.core.medial.skeleton import Skeleton, build_skeleton
+from medialedit.core.shape.figure import Figure, figure_from_points
 
 if TYPE_CHECKING:
-    from medialedit.core.image import MaskOptions, SourceImage
+    from medialedit.core.raster.image import MaskOptions, SourceImage
 
 #: Format name and the newest session format version this code reads and writes.
 SESSION_FORMAT = "medialedit-session"
@@ -111,7 +111,7 @@ class EditDocument:
         self._applied = 0
         # the last cut made, for the skeleton it was made on (a drag's release applies the same cut)
         self._preview: tuple[Skeleton, tuple, Cut] | None = None
-        #: caches of derived pictures (background fill, ...), owned by medialedit.core.render
+        #: caches of derived pictures (background fill, ...), owned by medialedit.core.output.render
         self.render_cache: dict[str, Any] = {}
 
     # ------------------------------------------------------------------ construction
@@ -124,8 +124,8 @@ class EditDocument:
         ``max_pixels`` overrides :func:`read_image`'s limit. Raises :class:`ImageError`, :class:`FigureError`
         or :class:`SkeletonError` from those stages.
         """
-        from medialedit.core.boundary import trace_boundary
-        from medialedit.core.image import MaskOptions, read_image
+        from medialedit.core.raster.boundary import trace_boundary
+        from medialedit.core.raster.image import MaskOptions, read_image
 
         options = mask_options if mask_options is not None else MaskOptions()
         source = read_image(str(path)) if max_pixels is None else read_image(str(path), max_pixels=max_pixels)
@@ -357,7 +357,7 @@ def _find_source(source: Any, session: Path) -> str:
 
 
 def _mask_options(value: Any, session: Path) -> MaskOptions:
-    from medialedit.core.image import MaskOptions
+    from medialedit.core.raster.image import MaskOptions
 
     if value is None:
         return MaskOptions()

@@ -27,7 +27,7 @@ from xml.sax.saxutils import escape, quoteattr
 
 import numpy as np
 
-from medialedit.core.atomic import write_text_atomic
+from medialedit.core.files import write_text_atomic
 
 
 def _num(v: float) -> str:
@@ -78,7 +78,7 @@ class SvgDocument:
 
     def add_rings(self, rings: Iterable[np.ndarray], **attrs: object) -> SvgDocument:
         """One ``<path>`` of closed rings (each (n, 2), x, y, closing point optional), filled even-odd so that
-        holes (listed after their outer ring, as :func:`medialedit.core.figure.figure_rings` gives) stay empty.
+        holes (listed after their outer ring, as :func:`medialedit.core.shape.figure.figure_rings` gives) stay empty.
         Defaults: ``fill="#cccccc"``, ``stroke="black"``, ``stroke_width=0.5``."""
         parts = []
         for ring in rings:

@@ -17,8 +17,8 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
-from medialedit.core.figure import Figure, figure_rings
-from medialedit.core.skeleton import Skeleton
+from medialedit.core.medial.skeleton import Skeleton
+from medialedit.core.shape.figure import Figure, figure_rings
 
 
 def ring_coords(rings: list[np.ndarray]) -> list[list[list[float]]]:

@@ -1,6 +1,6 @@
 """Parabolic skeleton pieces (a point site against a segment site): sampling and exact projection.
 
-A parabola is held in its local frame (see :func:`medialedit.core.voronoi.parabola_frame`): origin at the foot
+A parabola is held in its local frame (see :func:`medialedit.core.medial.voronoi.parabola_frame`): origin at the foot
 of the focus on the directrix, unit direction ``d`` along the directrix, unit normal ``n`` towards the focus,
 focus at local (0, h). Its points are (x, (x^2 + h^2) / (2 h)). For a chord spanning ``dx`` in local x, the
 largest gap between chord and arc (measured along n, which bounds the perpendicular gap) is dx^2 / (8 h), so
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from medialedit.core.voronoi import parabola_frame
+from medialedit.core.medial.voronoi import parabola_frame
 
 
 def local_x(p: np.ndarray, origin: np.ndarray, d: np.ndarray) -> np.ndarray:

@@ -1,6 +1,6 @@
 """The exact skeleton (medial axis) of a polygonal figure with its radial function, as an array-based graph.
 
-``build_skeleton(figure)`` takes the segment Voronoi diagram of the figure's sites (:mod:`medialedit.core.voronoi`),
+``build_skeleton(figure)`` takes the segment Voronoi diagram of the figure's sites (:mod:`medialedit.core.medial.voronoi`),
 keeps its primary edges inside the figure, merges the chains through degree-2 Voronoi vertices into graph edges
 and samples them: straight pieces by their two ends, parabolic pieces (a vertex against a side) from their focus
 and directrix so that no chord strays more than 0.05 px from the arc. Every sample carries its exact radius, the
@@ -22,10 +22,10 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from medialedit.core._graph import chains, incidence
-from medialedit.core._parabola import project_on_arc, sample_arcs
 from medialedit.core.errors import SkeletonError
-from medialedit.core.voronoi import _point_segment_distance, voronoi_diagram
+from medialedit.core.medial.graph import chains, incidence
+from medialedit.core.medial.parabola import project_on_arc, sample_arcs
+from medialedit.core.medial.voronoi import _point_segment_distance, voronoi_diagram
 
 #: Largest distance (px) between a parabolic arc and the chords of its samples.
 CHORD_TOLERANCE = 0.05
@@ -383,7 +383,7 @@ class Skeleton:
 
     def check(self) -> None:
         """Raise :class:`SkeletonError` when an invariant does not hold (see :func:`_checks.check_skeleton`)."""
-        from medialedit.core._checks import check_skeleton
+        from medialedit.core.medial.checks import check_skeleton
 
         check_skeleton(self)
 

@@ -1,6 +1,6 @@
 """The pixel lattice, its boundary corridors and the shortest closed path in each (method.md, step 1).
 
-Private to :mod:`medialedit.core.boundary`. Everything here works on the *padded* mask (one background
+Private to :mod:`medialedit.core.raster.boundary`. Everything here works on the *padded* mask (one background
 pixel all round, so that every lattice point the walk touches exists) and on *flat* point indices
 ``k = row * wp + col`` of that padded array.
 

@@ -14,9 +14,9 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from medialedit.core.atomic import write_atomic, write_text_atomic
 from medialedit.core.errors import MedialEditError
-from medialedit.core.svg import SvgDocument
+from medialedit.core.files import write_atomic, write_text_atomic
+from medialedit.core.output.svg import SvgDocument
 
 
 def _png_bytes(rgba: np.ndarray) -> bytes:
@@ -26,8 +26,8 @@ def _png_bytes(rgba: np.ndarray) -> bytes:
 
 
 def export_png(document, path: str | os.PathLike, *, antialias: bool = False, background: str = "border") -> Path:
-    """Write the rendered document (see :func:`medialedit.core.render.render`) as a PNG."""
-    from medialedit.core.render import render
+    """Write the rendered document (see :func:`medialedit.core.output.render.render`) as a PNG."""
+    from medialedit.core.output.render import render
 
     data = _png_bytes(render(document, antialias=antialias, background=background))
     return write_atomic(path, lambda f: f.write(data))
@@ -53,8 +53,8 @@ def export_svg(
     ``full`` adds the full skeleton underneath (faint), ``circles`` the inscribed circles at the shown
     skeleton's vertices, ``picture`` the rendered image under everything.
     """
-    from medialedit.core.prune import prune
-    from medialedit.core.render import render
+    from medialedit.core.medial.prune import prune
+    from medialedit.core.output.render import render
 
     w, h = document.size
     skeleton = document.skeleton
@@ -80,8 +80,8 @@ def skeleton_json_document(document, *, prune_eps: float | None = 1.5) -> dict:
     "skeleton": {"nodes": [{"x", "y", "r", "degree"}], "edges": [{"u", "v", "points": [[x, y, r], ...]}]},
     "pruned": {...}, "operations": [...]}``: the full skeleton (each edge's points run from node u to node
     v), the pruned one with ``prune_eps`` (left out when ``None``), and the rotations that led here."""
-    from medialedit.core.jsondoc import figure_json, skeleton_json
-    from medialedit.core.prune import prune
+    from medialedit.core.medial.prune import prune
+    from medialedit.core.output.jsondoc import figure_json, skeleton_json
 
     skeleton = document.skeleton
     figure = document.figure
@@ -106,7 +106,7 @@ def export_json(document, path: str | os.PathLike, *, prune_eps: float | None = 
 def gif_frames(document, *, frames_per_rotation: int = 12, antialias: bool = True) -> list[np.ndarray]:
     """The frames (H, W, 4) of the session's animation: the start, then each applied rotation played from 0
     to its angle in ``frames_per_rotation`` steps (the last frame of each is the applied result)."""
-    from medialedit.core.render import Motion, document_motions, render_figure
+    from medialedit.core.output.render import Motion, document_motions, render_figure
 
     if frames_per_rotation < 1:
         raise MedialEditError(f"frames per rotation must be at least 1, got {frames_per_rotation}")

@@ -18,8 +18,8 @@ import numpy as np
 import shapely
 from skimage.draw import polygon as draw_polygon
 
-from medialedit.core._parabola import sample_arcs
-from medialedit.core.figure import normalize_figure
+from medialedit.core.medial.parabola import sample_arcs
+from medialedit.core.shape.figure import normalize_figure
 
 #: Largest gap between a circle and its polygon (px).
 CHORD_ERROR = 0.02
@@ -110,7 +110,7 @@ def circle_pieces(skeleton, edges=None) -> np.ndarray:
 
 def _arc_hulls(skeleton, arcs: np.ndarray) -> np.ndarray:
     """Hulls of consecutive circles along parabolic pieces, resampled so that each hull fills the notch at
-    the focus by less than 2 * CHORD_ERROR (see :func:`medialedit.core._parabola.chord_counts`)."""
+    the focus by less than 2 * CHORD_ERROR (see :func:`medialedit.core.medial.parabola.chord_counts`)."""
     pts = skeleton.points
     starts = skeleton.piece_offsets[arcs]
     last_of_edge = skeleton.edge_offsets[skeleton.piece_edge[arcs] + 1] - 1
@@ -143,8 +143,8 @@ def reconstruct(skeleton, edges=None):
 
     Parameters
     ----------
-    skeleton : a :class:`~medialedit.core.skeleton.Skeleton`.
-    edges : None (all edges), an (E,) bool mask (such as :func:`medialedit.core.prune.prune`'s) or edge numbers.
+    skeleton : a :class:`~medialedit.core.medial.skeleton.Skeleton`.
+    edges : None (all edges), an (E,) bool mask (such as :func:`medialedit.core.medial.prune.prune`'s) or edge numbers.
 
     Returns an empty Polygon when no edge is chosen (or only circles of radius 0).
     """

@@ -1,6 +1,6 @@
 """Input of the Voronoi stage: a figure as integer segments, prepared and checked exactly.
 
-See :mod:`medialedit.core.voronoi` for the rules: integer figures go in as they are (scale 1), any other is
+See :mod:`medialedit.core.medial.voronoi` for the rules: integer figures go in as they are (scale 1), any other is
 multiplied by ``2**SCALE_BITS`` (1024), rounded and made valid again with ``shapely.set_precision``; repeated and
 collinear vertices are removed with exact integer tests, sides that another ring's vertex touches are split
 there, and the segments are checked exactly (candidate pairs from a shapely ``STRtree``, orientation tests in
