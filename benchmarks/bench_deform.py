@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from benchmarks.harness import Context, median_ms, table, verdict
-from medialedit.core.deform.cut import cut_fragment, resolve_joint
+from medialedit.core.deform import cut_fragment, resolve_joint
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.medial.skeleton import build_skeleton
 from medialedit.core.output.render import render, render_preview

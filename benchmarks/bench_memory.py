@@ -17,7 +17,7 @@ import json, sys
 from benchmarks.harness import horse_mask
 from medialedit.core.raster.boundary import trace_boundary
 from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.deform.cut import resolve_joint, rotate_fragment
+from medialedit.core.deform import resolve_joint, rotate_fragment
 import skimage.morphology
 scale, what = int(sys.argv[1]), sys.argv[2]
 mask = horse_mask(scale)

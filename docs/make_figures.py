@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # run as a script from a checkout, without installing
     sys.path.insert(0, str(ROOT))
 
-from medialedit.core.deform.cut import cut_fragment, resolve_joint  # noqa: E402
+from medialedit.core.deform import cut_fragment, resolve_joint  # noqa: E402
 from medialedit.core.files import write_atomic  # noqa: E402
 from medialedit.core.medial.prune import prune  # noqa: E402
 from medialedit.core.medial.skeleton import Skeleton, build_skeleton  # noqa: E402

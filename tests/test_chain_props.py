@@ -15,7 +15,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy import ndimage
 
-from medialedit.core.deform.cut import cut_fragment, resolve_joint
+from medialedit.core.deform import cut_fragment, resolve_joint
 from medialedit.core.errors import FigureError, MedialEditError
 from medialedit.core.medial.skeleton import build_skeleton
 from medialedit.core.raster.boundary import trace_boundary

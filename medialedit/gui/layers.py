@@ -12,7 +12,7 @@ from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem
 
-from medialedit.core.deform.cut import Joint
+from medialedit.core.deform import Joint
 from medialedit.gui import drawing
 from medialedit.gui.model import Mode, ViewerModel
 

@@ -20,7 +20,7 @@ from enum import Enum
 import numpy as np
 from PySide6.QtCore import QObject, Signal
 
-from medialedit.core.deform.cut import Cut, resolve_joint, snap_joint
+from medialedit.core.deform import Cut, resolve_joint, snap_joint
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
 from medialedit.core.medial.prune import prune

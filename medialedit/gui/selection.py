@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from medialedit.core.deform.cut import Joint, resolve_joint
+from medialedit.core.deform import Joint, resolve_joint
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial.skeleton import Side, Skeleton, SkeletonPoint
 

@@ -15,12 +15,12 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon, box
 
-from medialedit.core.deform.cut import (
+from medialedit.core.shape.geometry import wrap_angle
+from medialedit.core.deform import (
     Cut,
     Joint,
     choose_side,
     cut_fragment,
-    reduce_angle,
     resolve_joint,
     rotate_fragment,
     snap_joint,
@@ -268,7 +268,7 @@ def test_angles_of_any_size_and_sign(tee):
     for a in (30.0, -45.0, 179.0, 250.0):
         for k in (-2, 1, 3):
             assert geom_iou(cut.figure_at(a + 360.0 * k), cut.figure_at(a)) >= 0.99999
-    assert reduce_angle(540.0) == 180.0 and reduce_angle(-180.0) == 180.0 and reduce_angle(360.0) == 0.0
+    assert wrap_angle(540.0) == 180.0 and wrap_angle(-180.0) == 180.0 and wrap_angle(360.0) == 0.0
 
 
 @pytest.mark.parametrize("bad", [float("nan"), float("inf"), -float("inf")])

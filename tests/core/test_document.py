@@ -11,7 +11,7 @@ import shapely
 from PIL import Image
 from skimage import data
 
-from medialedit.core.deform.cut import Cut
+from medialedit.core.deform import Cut
 from medialedit.core.edit.document import SESSION_VERSION, EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError, SessionError, SkeletonError
 from medialedit.core.raster.boundary import trace_boundary

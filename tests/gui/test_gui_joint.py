@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from medialedit.core.deform.cut import Joint, resolve_joint, snap_joint
+from medialedit.core.deform import Joint, resolve_joint, snap_joint
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.shape.geometry import rotate_points
 from medialedit.gui.model import ViewerModel

@@ -15,7 +15,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from shapely.geometry import Polygon
 
-from medialedit.core.deform.cut import Joint, choose_side, rotate_fragment, snap_joint
+from medialedit.core.deform import Joint, choose_side, rotate_fragment, snap_joint
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
 from medialedit.core.medial.prune import prune

@@ -163,7 +163,7 @@ def test_numeric_angle_apply(qtbot, window, t_png, messages):
     wait_idle(qtbot, window)
     assert len(doc.operations) == 1 and doc.operations[0].angle == 30.0
     oracle = EditDocument.from_image(t_png)
-    from medialedit.core.deform.cut import Joint, rotate_fragment
+    from medialedit.core.deform import Joint, rotate_fragment
 
     expected = rotate_fragment(oracle.skeleton, Joint(sel.joint_point, sel.side), 30.0)
     assert same_figure(doc.figure, expected)

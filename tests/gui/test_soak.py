@@ -30,7 +30,7 @@ from PySide6.QtGui import QPixmap, QUndoCommand
 from PySide6.QtWidgets import QApplication, QFileDialog, QGraphicsItem
 from shiboken6 import isValid
 
-from medialedit.core.deform.cut import Cut
+from medialedit.core.deform import Cut
 from medialedit.core.edit.document import EditDocument
 from medialedit.core.shape.geometry import rotate_points
 from medialedit.gui import jobs as jobs_module

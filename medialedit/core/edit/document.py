@@ -22,11 +22,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from shapely.errors import GEOSException
 
-from medialedit.core.deform.cut import Cut, check_angle, cut_fragment, reduce_angle, resolve_joint
+from medialedit.core.deform import Cut, check_angle, cut_fragment, resolve_joint
 from medialedit.core.errors import DeformationError, MedialEditError, SessionError
 from medialedit.core.files import write_text_atomic
 from medialedit.core.medial.skeleton import Skeleton, build_skeleton
 from medialedit.core.shape.figure import Figure, figure_from_points
+from medialedit.core.shape.geometry import wrap_angle
 
 if TYPE_CHECKING:
     from medialedit.core.raster.image import MaskOptions, SourceImage
@@ -225,7 +226,7 @@ class EditDocument:
             skeleton = build_skeleton(figure)
         except GEOSException as err:
             raise DeformationError(f"the rotation at ({rotation.x:.1f}, {rotation.y:.1f}) failed: {err}") from None
-        step = Step(rotation, cut, reduce_angle(angle), figure, skeleton)
+        step = Step(rotation, cut, wrap_angle(angle), figure, skeleton)
         del self._steps[self._applied :]
         self._steps.append(step)
         self._applied += 1

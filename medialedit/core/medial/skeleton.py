@@ -56,7 +56,18 @@ class SkeletonPoint:
 
     @property
     def xy(self) -> np.ndarray:
+        """The point as an array (x, y)."""
         return np.array([self.x, self.y])
+
+    def _key(self) -> tuple:
+        return (self.node, self.edge, self.x, self.y)
+
+    def __eq__(self, other: object) -> bool:
+        """The same place of the skeleton: the same vertex, or the same point inside the same edge."""
+        return isinstance(other, SkeletonPoint) and self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,6 +85,16 @@ class Side:
     sites: tuple[int, int]
     tangents: np.ndarray
     forward: bool = True
+
+    def _key(self) -> tuple:
+        return (int(self.edge), int(self.towards), bool(self.forward))
+
+    def __eq__(self, other: object) -> bool:
+        """The same direction along the same edge (a loop edge has two)."""
+        return isinstance(other, Side) and self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
 
 
 @dataclass(frozen=True, eq=False)

@@ -29,9 +29,9 @@ import shapely
 from scipy import ndimage
 from shapely.geometry.base import BaseGeometry
 
-from medialedit.core.deform.cut import Cut, reduce_angle
+from medialedit.core.deform import Cut
 from medialedit.core.errors import MedialEditError
-from medialedit.core.shape.geometry import rotate_geometry, rotate_points
+from medialedit.core.shape.geometry import rotate_geometry, rotate_points, wrap_angle
 
 #: Sub-samples per pixel side for antialiased edges.
 SUPERSAMPLE = 4
@@ -59,7 +59,7 @@ class Motion:
 
     @classmethod
     def from_cut(cls, cut: Cut, angle_deg: float) -> Motion:
-        a = reduce_angle(angle_deg)
+        a = wrap_angle(angle_deg)
         o = np.asarray(cut.centre, dtype=float)
         c1, c2 = np.asarray(cut.tangents, dtype=float)
         b = o + np.asarray(cut.direction, dtype=float)

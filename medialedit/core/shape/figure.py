@@ -55,7 +55,7 @@ def normalize_figure(geom: BaseGeometry) -> Figure:
     if not geom.is_valid:
         geom = shapely.make_valid(geom)
     polygons = []
-    for part in shapely.get_parts(_polygonal(geom)):
+    for part in shapely.get_parts(polygonal_part(geom)):
         cleaned = _clean_polygon(part)
         if cleaned is not None:
             polygons.append(cleaned)
@@ -64,7 +64,7 @@ def normalize_figure(geom: BaseGeometry) -> Figure:
     result = polygons[0] if len(polygons) == 1 else MultiPolygon(polygons)
     if not result.is_valid:
         # Cleaning can make touching parts overlap by a hair; one more repair settles it.
-        result = _polygonal(shapely.make_valid(result))
+        result = polygonal_part(shapely.make_valid(result))
         parts = [p for p in shapely.get_parts(result) if p.area >= SLIVER_AREA]
         if not parts:
             raise FigureError("the figure has zero area")
@@ -87,11 +87,24 @@ def figure_rings(figure: Figure) -> list[np.ndarray]:
     return rings
 
 
-def _polygonal(geom: BaseGeometry) -> BaseGeometry:
-    """Only the polygons of a geometry (make_valid may return lines and points beside them)."""
-    parts = [p for p in shapely.get_parts(geom) if isinstance(p, Polygon | MultiPolygon)]
-    polys = [q for p in parts for q in shapely.get_parts(p)]
-    return MultiPolygon(polys) if polys else Polygon()
+def polygonal_part(geom: BaseGeometry) -> Polygon | MultiPolygon:
+    """Only the polygons of a geometry: overlays and repairs (``make_valid``, unions) may add lines and points.
+
+    Parameters
+    ----------
+    geom : shapely geometry
+        Any geometry, a collection included.
+
+    Returns
+    -------
+    Polygon or MultiPolygon
+        Its polygonal parts (an empty ``Polygon`` when there are none).
+    """
+    polys = [q for p in shapely.get_parts(geom) if isinstance(p, Polygon | MultiPolygon)
+             for q in shapely.get_parts(p) if not q.is_empty]
+    if not polys:
+        return Polygon()
+    return polys[0] if len(polys) == 1 else MultiPolygon(polys)
 
 
 def _clean_polygon(poly: Polygon) -> Polygon | None:

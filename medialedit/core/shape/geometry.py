@@ -55,3 +55,69 @@ def disk(centre: tuple[float, float], radius: float, chord_error: float = 0.05) 
     cx, cy = centre
     ring = np.column_stack([cx + radius * np.cos(t), cy + radius * np.sin(t)])
     return Polygon(ring)
+
+
+def wrap_angle(angle_deg: float) -> float:
+    """The same turn as ``angle_deg`` expressed in (-180, 180] degrees (360 becomes exactly 0).
+
+    Parameters
+    ----------
+    angle_deg : float
+        Any finite angle in degrees.
+
+    Returns
+    -------
+    float
+        The equivalent angle in the half-open interval (-180, 180].
+    """
+    a = math.fmod(float(angle_deg), 360.0)
+    if a > 180.0:
+        a -= 360.0
+    elif a <= -180.0:
+        a += 360.0
+    return a
+
+
+def project_on_segments(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The feet of points on segments a-b (row by row, broadcasting) and their parameters in [0, 1].
+
+    Parameters
+    ----------
+    points : (..., 2) array
+        Query points (x, y) in pixels.
+    a, b : (..., 2) arrays
+        Segment ends; a zero-length segment (a == b) projects everything onto ``a``.
+
+    Returns
+    -------
+    feet : (..., 2) array
+        The point of each segment nearest to its query point.
+    t : (...,) array
+        The feet's positions, 0 at ``a`` and 1 at ``b``.
+    """
+    p = np.asarray(points, dtype=float)
+    a = np.asarray(a, dtype=float)
+    ab = np.asarray(b, dtype=float) - a
+    ll = np.sum(ab * ab, axis=-1)
+    safe = np.where(ll > 0, ll, 1.0)
+    t = np.where(ll > 0, np.sum((p - a) * ab, axis=-1) / safe, 0.0)
+    t = np.clip(t, 0.0, 1.0)
+    return a + t[..., None] * ab, t
+
+
+def point_segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances from points to segments a-b (row by row, broadcasting; a point segment has a == b).
+
+    Parameters
+    ----------
+    points, a, b : (..., 2) arrays
+        Query points and segment ends in pixels.
+
+    Returns
+    -------
+    (...,) array
+        The Euclidean distance from each point to the nearest point of its segment.
+    """
+    feet, _ = project_on_segments(points, a, b)
+    d = np.asarray(points, dtype=float) - feet
+    return np.hypot(d[..., 0], d[..., 1])

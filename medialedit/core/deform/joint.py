@@ -1,0 +1,285 @@
+"""Joints: where on the skeleton a rotation turns, and which side of that point moves (method.md, step 3).
+
+A joint is a point O of the full skeleton (a vertex, or a point inside an edge) and one *side* of it: an edge
+leaving O. The side's fragment is the depth-first walk from the side's far end with O blocked. These functions
+are the policy that the document, the command line and the editor share: :func:`snap_joint` finds the point a
+click names, :func:`choose_side` the side that holds a target, :func:`resolve_joint` both, with the rule that a
+degenerate vertex gives way to a better joint nearby.
+
+Coordinates are image coordinates (x = column, y = row, pixel centres at integers).
+
+References
+----------
+.. [1] L. M. Mestetskii, "Continuous morphology of binary images: figures, skeletons, circulars", Fizmatlit,
+   2009 (in Russian). The fragment walk and the cut at a joint are the method of docs/method.md, step 3.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from medialedit.core.errors import DeformationError, SkeletonError
+from medialedit.core.medial.skeleton import Side, Skeleton, SkeletonPoint
+from medialedit.core.shape.geometry import point_segment_distance
+
+#: Inscribed circles smaller than this (px) cannot serve as a joint: nothing of width is cut off there.
+MIN_JOINT_RADIUS = 0.5
+
+
+def loop_message(x: float, y: float) -> str:
+    """The one-line refusal for a joint at (x, y) on a loop of the skeleton around a hole."""
+    return (
+        f"the joint at ({x:.1f}, {y:.1f}) lies on a loop of the skeleton around a hole: the part beyond it is "
+        "not cut off there; pick a joint on a branch that leads away from the hole"
+    )
+
+
+def corner_message(x: float, y: float, r: float) -> str:
+    """The one-line refusal for a joint at (x, y) whose inscribed circle (radius r) is a corner's."""
+    return (
+        f"the joint at ({x:.1f}, {y:.1f}) has an inscribed circle of radius {r:.2f} px (a corner of the "
+        "outline): pick a joint further inside the figure"
+    )
+
+
+@dataclass(frozen=True)
+class Joint:
+    """A rotation joint: a point of the full skeleton and the side (edge leaving it) whose fragment turns."""
+
+    point: SkeletonPoint
+    side: Side
+
+
+def check_finite(*values: float, what: str = "coordinates") -> None:
+    for v in values:
+        try:
+            ok = math.isfinite(float(v))
+        except (TypeError, ValueError):
+            ok = False
+        if not ok:
+            raise DeformationError(f"the {what} must be finite numbers, got {v!r}")
+
+
+def check_angle(angle_deg: float) -> float:
+    """``angle_deg`` as a float; raises :class:`DeformationError` for NaN, infinity or a non-number."""
+    check_finite(angle_deg, what="angle")
+    return float(angle_deg)
+
+
+def snap_joint(
+    skeleton: Skeleton, x: float, y: float, snap: float = 4.0, max_distance: float | None = None
+) -> SkeletonPoint:
+    """The joint that a click at (x, y) picks: a graph vertex within ``snap`` px, else the nearest edge point.
+
+    ``max_distance`` bounds the distance from (x, y) to the picked point; by default it is the point's
+    inscribed radius plus ``snap`` (a click anywhere on the limb, but not beside it). Raises
+    :class:`SkeletonError` when the click is farther than that.
+    """
+    check_finite(x, y, what="joint coordinates")
+    point = skeleton.nearest_point(float(x), float(y), snap=float(snap))
+    limit = float(point.r) + float(snap) if max_distance is None else float(max_distance)
+    if not point.distance <= limit:
+        raise SkeletonError(
+            f"no skeleton near ({x:.1f}, {y:.1f}): the nearest skeleton point is {point.distance:.1f} px away "
+            f"(at most {limit:.1f} px allowed)"
+        )
+    return point
+
+
+def _edge_part(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> np.ndarray:
+    """Samples (M, 3) of the side's edge from ``point`` to the side's far end (the point itself first).
+
+    The point may be a node (an end of the edge) or lie inside the edge.
+    """
+    e = int(side.edge)
+    pts = np.asarray(skeleton.edge_points(e), dtype=float)
+    u, v = (int(n) for n in skeleton.edge_nodes[e])
+    forward = bool(getattr(side, "forward", int(side.towards) == v))
+    if point.node is not None:
+        return pts if forward else pts[::-1]
+    here = np.array([[point.x, point.y, point.r]], dtype=float)
+    # the point lies inside the edge: the samples beyond its position on the side's end
+    d = np.hypot(pts[:, 0] - point.x, pts[:, 1] - point.y)
+    i = int(np.argmin(d))
+    # the nearest sample may lie just behind the point; decide with the along-edge direction
+    if forward:
+        if i < len(pts) - 1 and _behind(pts, i, point, +1):
+            i += 1
+        part = pts[i:]
+    else:
+        if i > 0 and _behind(pts, i, point, -1):
+            i -= 1
+        part = pts[: i + 1][::-1]
+    return np.vstack([here, part])
+
+
+def _behind(pts: np.ndarray, i: int, point: SkeletonPoint, step: int) -> bool:
+    """True when sample i lies behind ``point`` when walking along the edge in direction ``step``."""
+    ahead = pts[i + step, :2] - pts[i, :2]
+    rel = pts[i, :2] - (point.x, point.y)
+    return float(ahead @ rel) < 0.0
+
+
+def _edge_segments(skeleton: Skeleton, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The chords (a, b), each (M, 2), between consecutive samples of whole edges, vectorized over the offsets."""
+    edges = np.asarray(edges, dtype=int).ravel()
+    if edges.size == 0:
+        return np.empty((0, 2)), np.empty((0, 2))
+    offsets = np.asarray(skeleton.edge_offsets)
+    starts, ends = offsets[edges], offsets[edges + 1] - 1  # a chord starts at every sample but an edge's last
+    lengths = np.maximum(ends - starts, 0)
+    idx = np.repeat(starts - np.cumsum(lengths) + lengths, lengths) + np.arange(lengths.sum())
+    xy = np.asarray(skeleton.points)[:, :2]
+    return xy[idx], xy[idx + 1]
+
+
+def fragment_segments(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> tuple[np.ndarray, np.ndarray, bool]:
+    """The fragment on ``side`` of ``point`` as a polyline: chords (a, b) of its edges, and whether the walk
+    returned to the point (it lies on a loop).
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton.
+    point : SkeletonPoint
+        The joint (a vertex, or a point inside an edge).
+    side : Side
+        One of ``skeleton.sides(point)``.
+
+    Returns
+    -------
+    a, b : (M, 2) arrays
+        The chords, in pixels; the part of the point's own edge beyond the point starts at the point.
+    returned : bool
+        True when the walk came back to the point.
+    """
+    walk = skeleton.walk(point, side)
+    whole = np.array([e for e in np.asarray(walk.edges, dtype=int).ravel() if e != walk.partial_edge], dtype=int)
+    a, b = _edge_segments(skeleton, whole)
+    if walk.partial_edge is not None or point.node is not None:
+        part = _edge_part(skeleton, point, side)[:, :2]
+        a, b = np.vstack([a, part[:-1]]), np.vstack([b, part[1:]])
+    return a, b, bool(walk.returned)
+
+
+def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) -> Side:
+    """The side of ``point`` whose fragment lies nearest to the target (tx, ty).
+
+    The distance is to the fragment as a polyline (its chords), not to its sample points: a straight edge has
+    only its two end samples, and a target beside the middle of a long straight limb must pick that limb.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton.
+    point : SkeletonPoint
+        The joint.
+    tx, ty : float
+        The target, in pixels (x = column, y = row).
+
+    Returns
+    -------
+    Side
+        The nearest side; ties go to the side listed first by ``skeleton.sides``.
+
+    Raises
+    ------
+    SkeletonError
+        When nothing leaves the point (an isolated vertex).
+    DeformationError
+        When the target is not a pair of finite numbers.
+    """
+    check_finite(tx, ty, what="side coordinates")
+    sides = list(skeleton.sides(point))
+    if not sides:
+        raise SkeletonError(f"nothing leaves the skeleton point ({point.x:.1f}, {point.y:.1f}): no side to turn")
+    if len(sides) == 1:
+        return sides[0]
+    target = np.array([float(tx), float(ty)])
+    best, best_d = sides[0], math.inf
+    for side in sides:
+        a, b, _ = fragment_segments(skeleton, point, side)
+        if len(a) == 0:
+            continue
+        d = float(np.min(point_segment_distance(target, a, b)))
+        if d < best_d - 1e-12:
+            best, best_d = side, d
+    return best
+
+
+def rest_arc_degrees(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> float:
+    """The angle (degrees) of the joint circle's arc that borders the rest when ``side`` turns.
+
+    Near a disk laid back by an earlier rotation the skeleton has clusters of vertices joined by short
+    spokes to the disk polygon's corners; at some of them the side towards the target has both tangent
+    points on the same short piece of arc, and the cut would keep only a sliver: the rest arc is tiny.
+    """
+    o = np.array([point.x, point.y], dtype=float)
+    c = np.asarray(side.tangents, dtype=float).reshape(2, 2) - o
+    n = np.hypot(c[:, 0], c[:, 1])
+    if not np.all(n > 0):
+        return 0.0
+    u1, u2 = c[0] / n[0], c[1] / n[1]
+    between = math.degrees(math.acos(max(-1.0, min(1.0, float(u1 @ u2)))))
+    try:
+        d = tangent_direction(skeleton, point, side)
+    except DeformationError:
+        return 0.0
+    moving = between if float(d @ (u1 + u2)) >= 0.0 else 360.0 - between
+    return 360.0 - moving
+
+
+#: A cut whose rest keeps less than this arc of the joint circle (degrees) is a degenerate one (see
+#: :func:`rest_arc_degrees`); :func:`resolve_joint` then looks at the other vertices within the snap radius.
+MIN_REST_ARC = 45.0
+
+
+def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, snap: float = 4.0) -> Joint:
+    """The joint and side for a rotation at (x, y) towards (tx, ty): :func:`snap_joint` and
+    :func:`choose_side`, except that a vertex whose cut would keep only a sliver of the rest (a spoke vertex
+    inside an earlier joint disk, see :func:`rest_arc_degrees`) or whose circle has zero radius (a corner)
+    gives way to the next vertex within ``snap`` px, or to the nearest point inside an edge.
+    Raises :class:`SkeletonError` when (x, y) is too far from the skeleton.
+    """
+    first = snap_joint(skeleton, x, y, snap=snap)
+    side = choose_side(skeleton, first, tx, ty)
+    if first.node is None or (
+        first.r >= MIN_JOINT_RADIUS and rest_arc_degrees(skeleton, first, side) >= MIN_REST_ARC
+    ):
+        return Joint(first, side)
+    nodes = np.asarray(skeleton.nodes, dtype=float)
+    d = np.hypot(nodes[:, 0] - x, nodes[:, 1] - y)
+    order = [int(k) for k in np.argsort(d) if d[k] <= snap and int(k) != first.node]
+    candidates = [skeleton.nearest_point(nodes[k, 0], nodes[k, 1], snap=1e-9) for k in order]
+    candidates.append(skeleton.nearest_point(x, y, snap=0.0))
+    fallback = Joint(first, side)
+    for point in candidates:
+        if point.r < MIN_JOINT_RADIUS:
+            continue
+        s = choose_side(skeleton, point, tx, ty)
+        if rest_arc_degrees(skeleton, point, s) >= MIN_REST_ARC:
+            return Joint(point, s)
+        if fallback.point.r < MIN_JOINT_RADIUS:
+            fallback = Joint(point, s)  # a real circle at least, even if it keeps little of the rest
+    return fallback
+
+
+
+def tangent_direction(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> np.ndarray:
+    """Unit vector from the point along the side's edge (chord to the first sample clearly away from it)."""
+    part = _edge_part(skeleton, point, side)[:, :2]
+    rel = part - (point.x, point.y)
+    dist = np.hypot(rel[:, 0], rel[:, 1])
+    ok = np.flatnonzero(dist > 1e-6 * max(1.0, float(point.r)))
+    if ok.size == 0:
+        end = np.asarray(skeleton.nodes[int(side.towards)], dtype=float) - (point.x, point.y)
+        n = math.hypot(*end)
+        if n == 0.0:
+            raise DeformationError("the chosen side of the joint has zero length: nothing to turn")
+        return end / n
+    return rel[ok[0]] / dist[ok[0]]
+
+
