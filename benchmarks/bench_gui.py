@@ -75,7 +75,7 @@ def _measure(path: str, frames: int, scale: int) -> dict[str, float]:
 
     QTest.mouseClick(vp, left, none, at(*JOINT))
     sel = window.model.selection
-    cx, cy = sel.joint_point.x / scale, sel.joint_point.y / scale
+    cx, cy = sel.point.x / scale, sel.point.y / scale
     QTest.mousePress(vp, left, none, at(*LIMB))
     QTest.mouseMove(vp, at(LIMB[0] + 3, LIMB[1]))  # starts the drag (cut made once)
     drag = []

@@ -23,7 +23,9 @@ from PySide6.QtWidgets import (
 from medialedit.core.errors import MedialEditError
 from medialedit.gui import drawing
 from medialedit.gui.layers import OUTLINE, CirclesLayer, OverlayLayer, SkeletonLayer, cosmetic
-from medialedit.gui.model import Mode, ViewerModel
+from medialedit.gui.model import ViewerModel
+from medialedit.gui.signals import ModelSignals
+from medialedit.gui.state import Mode
 
 PICK_PIXELS = 10.0  # how near (screen pixels) the skeleton a click picks a joint
 DRAG_PIXELS = 4.0  # how far (screen pixels) the mouse must move with the button down to start a drag
@@ -33,7 +35,8 @@ BLANK_SIZE = (512, 512)  # the sheet shown before anything is open (the core siz
 
 
 class Canvas(QGraphicsView):
-    """The view of a :class:`ViewerModel`; scene coordinates are image coordinates."""
+    """The view of a :class:`ViewerModel` (refreshed on its ``signals``); scene coordinates are image
+    coordinates."""
 
     cursor_moved = Signal(float, float)  # image coordinates under the cursor
     rotation_requested = Signal(object)  # a core Rotation, at the end of a drag
@@ -41,7 +44,7 @@ class Canvas(QGraphicsView):
     failed = Signal(str)  # a one-line message for the user (a message box)
     notice = Signal(str)  # a passing remark (the status bar)
 
-    def __init__(self, model: ViewerModel, parent=None) -> None:
+    def __init__(self, model: ViewerModel, signals: ModelSignals, parent=None) -> None:
         super().__init__(parent)
         self.model = model
         self.setScene(QGraphicsScene(self))
@@ -90,12 +93,12 @@ class Canvas(QGraphicsView):
         self._space = False
         self._last: tuple[float, float] | None = None  # the cursor during a drag (image coordinates)
 
-        model.document_changed.connect(self._on_document)
-        model.image_changed.connect(self._on_image)
-        model.prune_changed.connect(self._on_prune)
-        model.layers_changed.connect(self._on_layers)
-        model.selection_changed.connect(self.overlay.rebuild_selection)
-        for signal in (model.hover_changed, model.preview_changed, model.draw_changed, model.mode_changed):
+        signals.document_changed.connect(self._on_document)
+        signals.image_changed.connect(self._on_image)
+        signals.prune_changed.connect(self._on_prune)
+        signals.layers_changed.connect(self._on_layers)
+        signals.selection_changed.connect(self.overlay.rebuild_selection)
+        for signal in (signals.hover_changed, signals.preview_changed, signals.draw_changed, signals.mode_changed):
             signal.connect(self.overlay.update)
         self._on_layers()
         self._on_document()
@@ -123,7 +126,7 @@ class Canvas(QGraphicsView):
         self.viewport().update()
 
     def _on_image(self) -> None:
-        rgba = self.model.image_rgba
+        rgba = self.model.doc.image
         if rgba is None:
             self.image_item.setPixmap(drawing.QPixmap())
             self.overlay.set_image(None, QColor(255, 255, 255))
@@ -139,7 +142,7 @@ class Canvas(QGraphicsView):
         self.circles_item.rebuild()
 
     def _on_layers(self) -> None:
-        layers = self.model.layers
+        layers = self.model.view.layers
         self.image_item.setVisible(layers["image"])
         self.overlay.show_image = layers["image"]
         self.outline_item.setVisible(layers["outline"])
@@ -199,12 +202,12 @@ class Canvas(QGraphicsView):
             self.viewport().setCursor(Qt.CursorShape.ClosedHandCursor)
             event.accept()
             return
-        if button != Qt.MouseButton.LeftButton or self.model.busy:
+        if button != Qt.MouseButton.LeftButton or self.model.doc.busy:
             event.accept()
             return
         self.setFocus()
         if self.model.mode is Mode.DRAW:
-            self.model.draw_add(x, y)
+            self.model.draft.add(x, y)
         else:
             self._pressed = (QPointF(x, y), QPointF(pos))
             self._dragging = False
@@ -219,7 +222,7 @@ class Canvas(QGraphicsView):
             return
         m = self.model
         if m.mode is Mode.DRAW:
-            m.draw_move(x, y)
+            m.draft.move(x, y)
             self._update_cursor()
             return
         if self._pressed is not None and not self._dragging:
@@ -231,7 +234,7 @@ class Canvas(QGraphicsView):
                     self.failed.emit("no joint selected: click near the skeleton to pick one, then drag the figure")
                     return
                 try:
-                    m.begin_drag(start.x(), start.y())
+                    m.drag.begin(start.x(), start.y())
                 except Exception as err:  # noqa: BLE001 - a message, never a crash
                     self.failed.emit(_message(err))
                     return
@@ -241,14 +244,14 @@ class Canvas(QGraphicsView):
             snap = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
             self._last = (x, y)
             try:
-                m.drag_to(x, y, snap=snap)
+                m.drag.to(x, y, snap=snap)
             except Exception:  # noqa: BLE001 - a frame the core cannot make: keep showing the last one
                 pass
         elif self._pressed is None:
             try:
-                m.hover_at(x, y, self.tolerance())
+                m.picking.hover_at(x, y, self.tolerance())
             except Exception:  # noqa: BLE001 - nothing to highlight there
-                m.clear_hover()
+                m.picking.clear_hover()
         self._update_cursor()
 
     def _update_cursor(self) -> None:
@@ -282,38 +285,38 @@ class Canvas(QGraphicsView):
             self._dragging = False
             snap = bool(event.modifiers() & Qt.KeyboardModifier.ShiftModifier)
             try:
-                self.model.drag_to(x, y, snap=snap)
+                self.model.drag.to(x, y, snap=snap)
             except Exception:  # noqa: BLE001 - release at the last angle the core could make
                 pass
-            rotation = self.model.finish_drag()
+            rotation = self.model.drag.finish()
             if rotation is not None:
                 self.rotation_requested.emit(rotation)
             return
         try:
-            selection = self.model.click_at(pressed[0].x(), pressed[0].y(), self.tolerance())
+            selection = self.model.picking.click_at(pressed[0].x(), pressed[0].y(), self.tolerance())
         except Exception as err:  # noqa: BLE001 - a message, never a crash
             self.failed.emit(_message(err))
             return
         if selection is None:
             self.notice.emit("nothing under the cursor: click on the figure, near its skeleton, to pick a joint")
         else:
-            p = selection.joint_point
+            p = selection.point
             self.notice.emit(f"joint at ({p.x:.1f}, {p.y:.1f}), radius {p.r:.1f}: drag the figure to bend it")
 
     def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:
         if self.model.mode is Mode.DRAW and event.button() == Qt.MouseButton.LeftButton:
             # the press of a double click has normally added this vertex already; add it if not
             _pos, x, y = self._scene_xy(event)
-            pts = self.model.draw_points
+            pts = self.model.draft.points
             if not pts or np.hypot(pts[-1][0] - x, pts[-1][1] - y) * self.scale_factor() > 2.0:
-                self.model.draw_add(x, y)
+                self.model.draft.add(x, y)
             self.close_polygon()
             event.accept()
             return
         super().mouseDoubleClickEvent(event)
 
     def leaveEvent(self, event) -> None:
-        self.model.clear_hover()
+        self.model.picking.clear_hover()
         super().leaveEvent(event)
 
     # ---------------------------------------------------------------------- keys
@@ -329,13 +332,13 @@ class Canvas(QGraphicsView):
             if self._dragging or m.preview is not None:
                 self._dragging = False
                 self._pressed = None
-                m.cancel_drag()
+                m.drag.cancel()
             elif m.mode is Mode.DRAW:
-                m.draw_discard()
+                m.draft.discard()
             else:
-                m.clear_selection()
+                m.picking.clear()
         elif m.mode is Mode.DRAW and key == Qt.Key.Key_Backspace:
-            m.draw_pop()
+            m.draft.pop()
         elif m.mode is Mode.DRAW and key in (Qt.Key.Key_Return, Qt.Key.Key_Enter):
             self.close_polygon()
         else:
@@ -345,7 +348,7 @@ class Canvas(QGraphicsView):
 
     def _redrag(self, *, snap: bool) -> None:
         try:
-            self.model.drag_to(*self._last, snap=snap)
+            self.model.drag.to(*self._last, snap=snap)
         except Exception:  # noqa: BLE001 - keep the last frame
             pass
 
@@ -364,10 +367,10 @@ class Canvas(QGraphicsView):
 
     def close_polygon(self) -> None:
         """Close the polygon being drawn and hand it to the window (at least three vertices)."""
-        if len(self.model.draw_points) < 3:
+        if len(self.model.draft.points) < 3:
             self.failed.emit("a polygon needs at least three vertices: click to add more, Escape discards")
             return
-        self.polygon_closed.emit(self.model.draw_take())
+        self.polygon_closed.emit(self.model.draft.take())
 
 
 def _message(err: BaseException) -> str:

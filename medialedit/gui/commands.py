@@ -1,15 +1,14 @@
-"""Undo entries of the editor: rotations (through the document's own history) and document swaps."""
+"""Undo entries of the editor. Each swaps the document the model shows: the one before the edit and the one
+after (documents are never changed once shown, so both stay valid). The views follow the model's change events;
+the picture of a document shown without one is rendered by :class:`~medialedit.gui.render_jobs.Renderer`."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
+import numpy as np
 from PySide6.QtGui import QUndoCommand
 
 from medialedit.core.edit.document import EditDocument, Rotation
-
-if TYPE_CHECKING:
-    from medialedit.gui.window import MainWindow
+from medialedit.gui.model import ViewerModel
 
 
 def rotation_text(rotation: Rotation, joint: tuple[float, float] | None = None) -> str:
@@ -19,39 +18,36 @@ def rotation_text(rotation: Rotation, joint: tuple[float, float] | None = None) 
     return f"Rotate {angle} deg at ({x:.0f}, {y:.0f})"
 
 
-class RotateCommand(QUndoCommand):
-    """A rotation already applied to the document; undo and redo go through the document's own history."""
+class SwapCommand(QUndoCommand):
+    """An edit from document ``before`` (None: the blank sheet) to ``after``.
 
-    def __init__(self, window: MainWindow, text: str) -> None:
+    Pushing it shows ``after`` (with ``image`` and ``rebuild_ms`` when given: the job made them), unless
+    ``shown`` says the model shows it already (a loaded session's rotations).
+    """
+
+    def __init__(
+        self,
+        model: ViewerModel,
+        before: EditDocument | None,
+        after: EditDocument,
+        text: str,
+        *,
+        image: np.ndarray | None = None,
+        rebuild_ms: float | None = None,
+        shown: bool = False,
+    ) -> None:
         super().__init__(text)
-        self.window = window
-        self._applied = True
+        self.model, self.before, self.after = model, before, after
+        self._first: tuple[np.ndarray | None, float | None] | None = (image, rebuild_ms)
+        self._skip = shown
 
     def redo(self) -> None:  # noqa: D102
-        if self._applied:  # pushed after the job applied it
-            self._applied = False
+        first, self._first = self._first, None  # the picture is the job's, once: later redos render again
+        if self._skip:
+            self._skip = False
             return
-        self.window.model.redo()
-        self.window.refresh_image()
+        image, ms = first if first is not None else (None, None)
+        self.model.doc.show(self.after, rebuild_ms=ms, image=image)
 
     def undo(self) -> None:  # noqa: D102
-        self.window.model.undo()
-        self.window.refresh_image()
-
-
-class DocumentCommand(QUndoCommand):
-    """Replacing the whole document (a drawn polygon, a new binarization); undo brings the old one back."""
-
-    def __init__(self, window: MainWindow, old: EditDocument | None, new: EditDocument, text: str) -> None:
-        super().__init__(text)
-        self.window, self.old, self.new = window, old, new
-        self._applied = True
-
-    def redo(self) -> None:  # noqa: D102
-        if self._applied:
-            self._applied = False
-            return
-        self.window.show_document(self.new)
-
-    def undo(self) -> None:  # noqa: D102
-        self.window.show_document(self.old)  # None: back to the blank sheet of a new drawing
+        self.model.doc.show(self.before)

@@ -12,9 +12,11 @@ from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem
 
-from medialedit.core.deform import Joint
+from medialedit.core.deform import Joint, fragment_segments
+from medialedit.core.medial.skeleton import Side, Skeleton, SkeletonPoint
 from medialedit.gui import drawing
-from medialedit.gui.model import Mode, ViewerModel
+from medialedit.gui.model import ViewerModel
+from medialedit.gui.state import Mode
 
 SIDE_COLOURS = [
     QColor(230, 60, 60),
@@ -97,7 +99,7 @@ class SkeletonLayer(_Layer):
         doc = self.model.document
         if doc is not None:
             sk = doc.skeleton
-            shown = self.model.shown_edges
+            shown = self.model.view.shown_edges
             n_edges = len(sk.edge_nodes)
             if len(shown) != n_edges:
                 shown = np.ones(n_edges, dtype=bool)
@@ -149,7 +151,7 @@ class CirclesLayer(_Layer):
         self.vertex_circles = np.zeros((0, 3))
         if doc is not None:
             sk = doc.skeleton
-            shown = self.model.shown_edges
+            shown = self.model.view.shown_edges
             if len(shown) == len(sk.edge_nodes) and shown.any():
                 offsets = np.asarray(sk.edge_offsets)
                 points = np.asarray(sk.points)
@@ -188,33 +190,13 @@ class OverlayLayer(_Layer):
         self.background = background
 
     def rebuild_selection(self) -> None:
-        """Line lists of each side's fragment of the skeleton (from the core's walk)."""
-        self.side_lines = []
+        """Line lists of each side's fragment of the skeleton (the core's polyline of it), as pruning shows it."""
         sel, doc = self.model.selection, self.model.document
+        self.side_lines = []
         if sel is not None and doc is not None:
-            sk = doc.skeleton
-            shown = self.model.shown_edges
-            for side in sel.sides:
-                walk = sk.walk(sel.joint_point, side)
-                edges = np.asarray(walk.edges, dtype=int)
-                if len(shown) == len(sk.edge_nodes):
-                    edges = edges[shown[edges]]  # the pruned skeleton's part, as shown
-                segs, _ = drawing.edge_segments(sk, edges)
-                lines = drawing.lines_of(segs)
-                lines += self._partial(sk, sel.joint_point, side)
-                self.side_lines.append(lines)
+            shown = self.model.view.shown()
+            self.side_lines = [side_lines(doc.skeleton, sel.point, side, shown) for side in sel.sides]
         self.update()
-
-    @staticmethod
-    def _partial(sk, p, side) -> list[QLineF]:
-        """The piece of the side's own edge from the joint to the side's far node (display)."""
-        pts = np.asarray(sk.edge_points(side.edge))[:, :2]
-        u = int(sk.edge_nodes[side.edge][0])
-        if side.towards == u:
-            pts = pts[::-1]
-        i = int(np.argmin(np.hypot(pts[:, 0] - p.x, pts[:, 1] - p.y)))
-        piece = np.vstack([[p.x, p.y], pts[i + 1 :]]) if i + 1 < len(pts) else np.array([[p.x, p.y], pts[-1]])
-        return drawing.lines_of(np.hstack([piece[:-1], piece[1:]]))
 
     def _path(self, geom) -> QPainterPath:
         """The painter path of ``geom``, cached while that very object lives (the entry keeps it alive, so that
@@ -274,12 +256,11 @@ class OverlayLayer(_Layer):
             return m.preview.cut.joint
         if m.hover is not None and m.hover.cut is not None:
             return m.hover.cut.joint
-        sel = m.selection
-        return Joint(sel.joint_point, sel.side)
+        return m.selection.joint
 
-    def _is_preview_side(self, side) -> bool:
+    def _is_preview_side(self, side: Side) -> bool:
         s = self.model.preview.cut.joint.side
-        return side.edge == s.edge and side.towards == s.towards
+        return side.edge == s.edge and side.towards == s.towards  # (the preview's joint may be another point)
 
     def _side_colour(self) -> QColor:
         sel = self.model.selection
@@ -337,15 +318,15 @@ class OverlayLayer(_Layer):
         draw_handles(painter, np.array([[cx, cy]]), 9.0, cosmetic(QColor(0, 0, 0), 1.5), QBrush(QColor(230, 30, 30)))
 
     def _draw_polygon(self, painter: QPainter) -> None:
-        pts = list(self.model.draw_points)
+        pts = list(self.model.draft.points)
         if not pts:
             return
         painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(cosmetic(QColor(20, 120, 220), 2.0))
         painter.drawPolyline([QPointF(x, y) for x, y in pts])
-        if self.model.draw_cursor is not None:
+        if self.model.draft.cursor is not None:
             painter.setPen(cosmetic(QColor(20, 120, 220), 1.0, Qt.PenStyle.DashLine))
-            cx, cy = self.model.draw_cursor
+            cx, cy = self.model.draft.cursor
             painter.drawLine(QLineF(pts[-1][0], pts[-1][1], cx, cy))
             painter.drawLine(QLineF(cx, cy, pts[0][0], pts[0][1]))
         draw_handles(painter, np.array(pts), 7.0, cosmetic(QColor(0, 0, 0), 1.0), QBrush(QColor(20, 120, 220)))
@@ -361,3 +342,18 @@ def preview_transform(cx: float, cy: float, angle: float) -> QTransform:
     t.rotate(-angle)
     t.translate(-cx, -cy)
     return t
+
+
+def side_lines(skeleton: Skeleton, point: SkeletonPoint, side: Side, shown: np.ndarray | None) -> list[QLineF]:
+    """The lines of ``side``'s fragment beyond ``point`` (the core's :func:`fragment_segments`), without the
+    chords of the whole edges that pruning hides (``shown``: the shown edges, None for all)."""
+    a, b, _returned = fragment_segments(skeleton, point, side)
+    chords = np.hstack([a, b])
+    if shown is not None and len(chords):
+        walk = skeleton.walk(point, side)
+        hidden = [e for e in np.asarray(walk.edges, dtype=int).tolist() if e != walk.partial_edge and not shown[e]]
+        if hidden:
+            segs, _ = drawing.edge_segments(skeleton, np.array(hidden, dtype=int))
+            drop = {tuple(row) for row in segs.tolist()}  # the very sample coordinates, so exact matches
+            chords = chords[[tuple(row) not in drop for row in chords.tolist()]]
+    return drawing.lines_of(chords)

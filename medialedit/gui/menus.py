@@ -1,122 +1,120 @@
-"""The window's actions: menus, toolbar and keyboard shortcuts (a mixin of :class:`MainWindow`)."""
+"""The window's actions: menus, toolbar and keyboard shortcuts, wired to the window's controllers."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TYPE_CHECKING
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
 from PySide6.QtWidgets import QStyle
 
-from medialedit.gui.model import LAYER_TITLES, LAYERS, Mode
+from medialedit.gui.state import LAYER_TITLES, LAYERS, Mode
+
+if TYPE_CHECKING:
+    from medialedit.gui.window import MainWindow
 
 
-class ActionsMixin:
-    """Builds the actions of the main window; the slots they call are the window's."""
+def _action(w: MainWindow, text: str, slot: Callable[[], object], shortcuts=(), tip: str = "") -> QAction:
+    action = QAction(text, w)
+    if shortcuts:
+        action.setShortcuts([QKeySequence(s) for s in shortcuts])
+    if tip:
+        action.setStatusTip(tip)
+    action.triggered.connect(lambda _checked=False: slot())
+    w.addAction(action)
+    return action
 
-    def _action(self, text: str, slot, shortcuts=(), tip: str = "") -> QAction:
-        action = QAction(text, self)
-        if shortcuts:
-            action.setShortcuts([QKeySequence(s) for s in shortcuts])
-        if tip:
-            action.setStatusTip(tip)
-        action.triggered.connect(lambda _checked=False: slot())
-        self.addAction(action)
-        return action
 
-    def _make_actions(self) -> None:
-        a = self._action
-        self.act_new = a("&New Drawing", self.new_drawing, ["Ctrl+N"], "Draw a polygon on a blank sheet")
-        self.act_open = a("&Open...", self.open_dialog, ["Ctrl+O"], "Open an image or a saved session")
-        self.act_save = a("&Save Session...", self.save_session_dialog, ["Ctrl+S"], "Save the edit as a session")
-        self.act_png = a("Export &PNG...", self.export_png_dialog, ["Ctrl+E"], "Save the bent image as PNG")
-        self.act_svg = a("Export S&VG...", self.export_svg_dialog, [], "Save figure and skeleton as SVG")
-        self.act_quit = a("&Quit", self.close, ["Ctrl+Q"])
-        self.act_undo = a("&Undo", self.undo, ["Ctrl+Z"])
-        self.act_redo = a("&Redo", self.redo, ["Ctrl+Shift+Z", "Ctrl+Y"])
-        self.act_apply = a("&Apply Angle", lambda: self.apply_angle(self.panel.angle.value()), ["Ctrl+Return"])
-        self.act_fit = a("&Fit to Window", self.canvas.fit, ["Ctrl+0"])
-        self.act_zoom_in = a("Zoom &In", lambda: self.canvas.zoom(1.25), ["Ctrl++", "Ctrl+="])
-        self.act_zoom_out = a("Zoom &Out", lambda: self.canvas.zoom(0.8), ["Ctrl+-"])
-        self.act_rotate = a("&Rotate Mode", lambda: self.set_mode(Mode.ROTATE), ["R"], "Click a joint, drag to bend")
-        self.act_draw = a("&Draw Mode", lambda: self.set_mode(Mode.DRAW), ["D"], "Click vertices, Enter closes")
-        group = QActionGroup(self)
-        for act in (self.act_rotate, self.act_draw):
-            act.setCheckable(True)
-            group.addAction(act)
-        self.act_rotate.setChecked(True)
-        self.layer_actions: dict[str, QAction] = {}
-        for i, name in enumerate(LAYERS):
-            act = QAction(LAYER_TITLES[name], self)
-            act.setCheckable(True)
-            act.setChecked(self.model.layers[name])
-            act.setShortcut(QKeySequence(f"Ctrl+{i + 1}"))
-            act.toggled.connect(lambda on, n=name: self.model.set_layer(n, on))
-            self.addAction(act)
-            self.layer_actions[name] = act
-        self.model.layers_changed.connect(self._sync_layers)
+def make_actions(w: MainWindow) -> None:
+    """Create the window's actions (``w.act_*``, ``w.layer_actions``), its menus and its toolbar."""
+    files, edits, canvas = w.files, w.edits, w.canvas
+    w.act_new = _action(w, "&New Drawing", files.new_drawing, ["Ctrl+N"], "Draw a polygon on a blank sheet")
+    w.act_open = _action(w, "&Open...", files.open_dialog, ["Ctrl+O"], "Open an image or a saved session")
+    w.act_save = _action(w, "&Save Session...", files.save_session_dialog, ["Ctrl+S"], "Save the edit as a session")
+    w.act_png = _action(w, "Export &PNG...", files.export_png_dialog, ["Ctrl+E"], "Save the bent image as PNG")
+    w.act_svg = _action(w, "Export S&VG...", files.export_svg_dialog, [], "Save figure and skeleton as SVG")
+    w.act_quit = _action(w, "&Quit", w.close, ["Ctrl+Q"])
+    w.act_undo = _action(w, "&Undo", edits.undo, ["Ctrl+Z"])
+    w.act_redo = _action(w, "&Redo", edits.redo, ["Ctrl+Shift+Z", "Ctrl+Y"])
+    w.act_apply = _action(w, "&Apply Angle", lambda: edits.apply_angle(w.panel.angle.value()), ["Ctrl+Return"])
+    w.act_fit = _action(w, "&Fit to Window", canvas.fit, ["Ctrl+0"])
+    w.act_zoom_in = _action(w, "Zoom &In", lambda: canvas.zoom(1.25), ["Ctrl++", "Ctrl+="])
+    w.act_zoom_out = _action(w, "Zoom &Out", lambda: canvas.zoom(0.8), ["Ctrl+-"])
+    w.act_rotate = _action(w, "&Rotate Mode", lambda: w.set_mode(Mode.ROTATE), ["R"], "Click a joint, drag to bend")
+    w.act_draw = _action(w, "&Draw Mode", lambda: w.set_mode(Mode.DRAW), ["D"], "Click vertices, Enter closes")
+    group = QActionGroup(w)
+    for act in (w.act_rotate, w.act_draw):
+        act.setCheckable(True)
+        group.addAction(act)
+    w.act_rotate.setChecked(True)
+    w.layer_actions = {}
+    view = w.model.view
+    for i, name in enumerate(LAYERS):
+        act = QAction(LAYER_TITLES[name], w)
+        act.setCheckable(True)
+        act.setChecked(view.layers[name])
+        act.setShortcut(QKeySequence(f"Ctrl+{i + 1}"))
+        act.toggled.connect(lambda on, n=name: view.set_layer(n, on))
+        w.addAction(act)
+        w.layer_actions[name] = act
+    _make_menus(w)
+    _make_toolbar(w)
 
-        bar = self.menuBar()
-        file_menu = bar.addMenu("&File")
-        file_menu.addAction(self.act_new)
-        file_menu.addAction(self.act_open)
-        self.recent_menu = file_menu.addMenu("Open &Recent")
-        self.recent_menu.aboutToShow.connect(self._fill_recent)
-        file_menu.addAction(self.act_save)
-        file_menu.addSeparator()
-        file_menu.addAction(self.act_png)
-        file_menu.addAction(self.act_svg)
-        file_menu.addSeparator()
-        file_menu.addAction(self.act_quit)
-        edit_menu = bar.addMenu("&Edit")
-        edit_menu.addAction(self.act_undo)
-        edit_menu.addAction(self.act_redo)
-        edit_menu.addSeparator()
-        edit_menu.addAction(self.act_apply)
-        edit_menu.addSeparator()
-        edit_menu.addAction(self.act_rotate)
-        edit_menu.addAction(self.act_draw)
-        view_menu = bar.addMenu("&View")
-        view_menu.addAction(self.act_fit)
-        view_menu.addAction(self.act_zoom_in)
-        view_menu.addAction(self.act_zoom_out)
-        view_menu.addSeparator()
-        for act in self.layer_actions.values():
-            view_menu.addAction(act)
-        view_menu.addSeparator()
-        view_menu.addAction(self.dock.toggleViewAction())
-        help_menu = bar.addMenu("&Help")
-        help_menu.addAction(self._action("&How to Edit", self._show_help, ["F1"]))
 
-        style = self.style()
-        icons = {
-            self.act_open: (QStyle.StandardPixmap.SP_DialogOpenButton, "Open"),
-            self.act_save: (QStyle.StandardPixmap.SP_DialogSaveButton, "Save"),
-            self.act_png: (QStyle.StandardPixmap.SP_FileIcon, "Export PNG"),
-            self.act_undo: (QStyle.StandardPixmap.SP_ArrowBack, "Undo"),
-            self.act_redo: (QStyle.StandardPixmap.SP_ArrowForward, "Redo"),
-            self.act_fit: (QStyle.StandardPixmap.SP_TitleBarMaxButton, "Fit"),
-        }
-        for act, (pixmap, short) in icons.items():
-            act.setIcon(style.standardIcon(pixmap))
-            act.setIconText(short)
-        self.act_rotate.setIconText("Rotate")
-        self.act_draw.setIconText("Draw")
-        tools = self.addToolBar("Main")
-        tools.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
-        tools.setObjectName("main-toolbar")
-        for act in (
-            self.act_open,
-            self.act_save,
-            self.act_png,
-            None,
-            self.act_undo,
-            self.act_redo,
-            None,
-            self.act_rotate,
-            self.act_draw,
-            None,
-            self.act_fit,
-        ):
-            if act is None:
-                tools.addSeparator()
-            else:
-                tools.addAction(act)
+def _make_menus(w: MainWindow) -> None:
+    bar = w.menuBar()
+    file_menu = bar.addMenu("&File")
+    file_menu.addAction(w.act_new)
+    file_menu.addAction(w.act_open)
+    w.recent_menu = file_menu.addMenu("Open &Recent")
+    w.recent_menu.aboutToShow.connect(w.files.fill_recent)
+    file_menu.addAction(w.act_save)
+    file_menu.addSeparator()
+    file_menu.addAction(w.act_png)
+    file_menu.addAction(w.act_svg)
+    file_menu.addSeparator()
+    file_menu.addAction(w.act_quit)
+    edit_menu = bar.addMenu("&Edit")
+    for act in (w.act_undo, w.act_redo, None, w.act_apply, None, w.act_rotate, w.act_draw):
+        edit_menu.addSeparator() if act is None else edit_menu.addAction(act)
+    view_menu = bar.addMenu("&View")
+    for act in (w.act_fit, w.act_zoom_in, w.act_zoom_out, None, *w.layer_actions.values(), None):
+        view_menu.addSeparator() if act is None else view_menu.addAction(act)
+    view_menu.addAction(w.dock.toggleViewAction())
+    help_menu = bar.addMenu("&Help")
+    help_menu.addAction(_action(w, "&How to Edit", w.show_help, ["F1"]))
+
+
+def _make_toolbar(w: MainWindow) -> None:
+    style = w.style()
+    icons = {
+        w.act_open: (QStyle.StandardPixmap.SP_DialogOpenButton, "Open"),
+        w.act_save: (QStyle.StandardPixmap.SP_DialogSaveButton, "Save"),
+        w.act_png: (QStyle.StandardPixmap.SP_FileIcon, "Export PNG"),
+        w.act_undo: (QStyle.StandardPixmap.SP_ArrowBack, "Undo"),
+        w.act_redo: (QStyle.StandardPixmap.SP_ArrowForward, "Redo"),
+        w.act_fit: (QStyle.StandardPixmap.SP_TitleBarMaxButton, "Fit"),
+    }
+    for act, (pixmap, short) in icons.items():
+        act.setIcon(style.standardIcon(pixmap))
+        act.setIconText(short)
+    w.act_rotate.setIconText("Rotate")
+    w.act_draw.setIconText("Draw")
+    tools = w.addToolBar("Main")
+    tools.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
+    tools.setObjectName("main-toolbar")
+    for act in (
+        w.act_open,
+        w.act_save,
+        w.act_png,
+        None,
+        w.act_undo,
+        w.act_redo,
+        None,
+        w.act_rotate,
+        w.act_draw,
+        None,
+        w.act_fit,
+    ):
+        tools.addSeparator() if act is None else tools.addAction(act)

@@ -18,10 +18,22 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from medialedit.gui.model import LAYER_TITLES, LAYERS, ViewerModel
+from medialedit.gui.model import ViewerModel
+from medialedit.gui.signals import ModelSignals
+from medialedit.gui.state import LAYER_TITLES, LAYERS
 
 EPS_MAX = 20.0
 EPS_STEPS_PER_PX = 10  # the slider moves in tenths of a pixel
+INFO_TITLES = {
+    "components": "Components",
+    "holes": "Holes",
+    "outline vertices": "Outline vertices",
+    "vertices": "Skeleton vertices",
+    "edges": "Skeleton edges",
+    "shown edges": "Shown edges",
+    "radius": "Radius under cursor",
+    "rebuild": "Last rebuild",
+}
 
 
 class Panel(QWidget):
@@ -30,37 +42,50 @@ class Panel(QWidget):
     apply_angle_requested = Signal(float)
     binarize_requested = Signal(object, bool)  # threshold (float or None = automatic), invert
 
-    def __init__(self, model: ViewerModel, parent: QWidget | None = None) -> None:
+    def __init__(self, model: ViewerModel, signals: ModelSignals, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.model = model
         layout = QVBoxLayout(self)
+        for box in (self._layers_box(), self._pruning_box(), self._rotation_box(), self._info_box()):
+            layout.addWidget(box)
+        self.mask_box = self._mask_box()
+        layout.addWidget(self.mask_box)
+        layout.addStretch(1)
 
-        # layers
+        signals.document_changed.connect(self._on_document)
+        signals.prune_changed.connect(self._on_info)
+        signals.selection_changed.connect(self._on_selection)
+        signals.hover_changed.connect(self._on_hover)
+        self._on_eps(self.eps_slider.value())
+        self._on_document()
+
+    def _layers_box(self) -> QGroupBox:
         box = QGroupBox("Layers")
         lay = QVBoxLayout(box)
+        view = self.model.view
         self.layer_boxes: dict[str, QCheckBox] = {}
         for name in LAYERS:
             cb = QCheckBox(LAYER_TITLES[name])
-            cb.setChecked(model.layers[name])
-            cb.toggled.connect(lambda on, n=name: model.set_layer(n, on))
+            cb.setChecked(view.layers[name])
+            cb.toggled.connect(lambda on, n=name: view.set_layer(n, on))
             lay.addWidget(cb)
             self.layer_boxes[name] = cb
-        layout.addWidget(box)
+        return box
 
-        # pruning
+    def _pruning_box(self) -> QGroupBox:
         box = QGroupBox("Pruning")
         form = QFormLayout(box)
         self.eps_slider = QSlider(Qt.Orientation.Horizontal)
         self.eps_slider.setRange(0, int(EPS_MAX * EPS_STEPS_PER_PX))
-        self.eps_slider.setValue(int(round(model.prune_eps * EPS_STEPS_PER_PX)))
+        self.eps_slider.setValue(int(round(self.model.view.prune_eps * EPS_STEPS_PER_PX)))
         self.eps_slider.setToolTip("Branches whose removal moves the silhouette by less than this are hidden")
         self.eps_label = QLabel()
         self.eps_slider.valueChanged.connect(self._on_eps)
         form.addRow("Threshold", self.eps_slider)
         form.addRow("", self.eps_label)
-        layout.addWidget(box)
+        return box
 
-        # rotation
+    def _rotation_box(self) -> QGroupBox:
         box = QGroupBox("Rotation")
         form = QFormLayout(box)
         self.side_combo = QComboBox()
@@ -80,31 +105,22 @@ class Panel(QWidget):
         self.joint_label = QLabel("no joint selected")
         self.joint_label.setWordWrap(True)
         form.addRow(self.joint_label)
-        layout.addWidget(box)
+        return box
 
-        # information
+    def _info_box(self) -> QGroupBox:
         box = QGroupBox("Figure")
         form = QFormLayout(box)
         self.info_labels: dict[str, QLabel] = {}
-        titles = {
-            "components": "Components",
-            "holes": "Holes",
-            "outline vertices": "Outline vertices",
-            "vertices": "Skeleton vertices",
-            "edges": "Skeleton edges",
-            "shown edges": "Shown edges",
-            "radius": "Radius under cursor",
-            "rebuild": "Last rebuild",
-        }
-        for key, title in titles.items():
+        for key, title in INFO_TITLES.items():
             label = QLabel("-")
             label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
             form.addRow(title, label)
             self.info_labels[key] = label
-        layout.addWidget(box)
-        # binarization
-        self.mask_box = QGroupBox("Binarization")
-        form = QFormLayout(self.mask_box)
+        return box
+
+    def _mask_box(self) -> QGroupBox:
+        box = QGroupBox("Binarization")
+        form = QFormLayout(box)
         row = QHBoxLayout()
         self.auto_threshold = QCheckBox("automatic")
         self.auto_threshold.setChecked(True)
@@ -123,21 +139,12 @@ class Panel(QWidget):
         self.binarize_button = QPushButton("Rebuild figure")
         self.binarize_button.clicked.connect(self._on_binarize)
         form.addRow(self.binarize_button)
-        layout.addWidget(self.mask_box)
-
-        layout.addStretch(1)
-
-        model.document_changed.connect(self._on_document)
-        model.prune_changed.connect(self._on_info)
-        model.selection_changed.connect(self._on_selection)
-        model.hover_changed.connect(self._on_hover)
-        self._on_eps(self.eps_slider.value())
-        self._on_document()
+        return box
 
     def _on_eps(self, value: int) -> None:
         eps = value / EPS_STEPS_PER_PX
         self.eps_label.setText(f"{eps:.1f} px")
-        self.model.set_prune_eps(eps)
+        self.model.view.set_prune_eps(eps)
 
     def _on_binarize(self) -> None:
         threshold = None if self.auto_threshold.isChecked() else float(self.threshold.value())
@@ -158,11 +165,11 @@ class Panel(QWidget):
         self._on_selection()
 
     def _on_info(self) -> None:
-        info = self.model.figure_info()
+        info = self.model.doc.figure_info()
         for key, label in self.info_labels.items():
             if key in info:
                 label.setText(str(info[key]))
-        ms = self.model.rebuild_ms
+        ms = self.model.doc.rebuild_ms
         self.info_labels["rebuild"].setText("-" if ms is None else f"{ms:.0f} ms")
 
     def _on_selection(self) -> None:
@@ -178,7 +185,7 @@ class Panel(QWidget):
                 nx, ny = doc.skeleton.nodes[side.towards]
                 self.side_combo.addItem(f"{i + 1}: towards ({nx:.0f}, {ny:.0f})")
             self.side_combo.setCurrentIndex(sel.side_index)
-            p = sel.joint_point
+            p = sel.point
             kind = f"vertex {p.node}" if p.node is not None else f"inside edge {p.edge}"
             self.joint_label.setText(f"joint at ({p.x:.1f}, {p.y:.1f}), {kind}, radius {p.r:.1f}")
             self.apply_button.setEnabled(True)
@@ -186,7 +193,7 @@ class Panel(QWidget):
         self.side_combo.blockSignals(False)
 
     def _on_side(self, index: int) -> None:
-        self.model.set_side(index)
+        self.model.picking.set_side(index)
 
     def _on_hover(self) -> None:
         hov = self.model.hover

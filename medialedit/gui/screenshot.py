@@ -42,7 +42,7 @@ def _save(widget, path: Path) -> None:
     print(path)
 
 
-def main(argv: list[str] | None = None) -> int:
+def _arguments(argv: list[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog="python -m medialedit.gui.screenshot", description=__doc__)
     parser.add_argument("--out", default="docs", help="folder of the PNGs (default docs)")
     parser.add_argument("--image", default=None, help="image to open (default: the bundled example)")
@@ -53,7 +53,51 @@ def main(argv: list[str] | None = None) -> int:
         help="the bend: joint (X, Y), a point (TX, TY) on the limb, angle (default: the horse's head, -45 deg)",
     )
     parser.add_argument("--prefix", default="screenshot", help="file name prefix (default screenshot)")
-    args = parser.parse_args(argv)
+    return parser.parse_args(argv)
+
+
+def _pick_and_hover(window, at, joint, limb) -> None:
+    """Click the joint; hover over the limb where no other joint is announced (the picture shows the fragment)."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    vp = window.canvas.viewport()
+    QTest.mouseMove(vp, at(*joint))
+    QTest.mouseClick(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, at(*joint))
+    for dx, dy in [(0, 0), (8, 8), (-8, 8), (8, -8), (-8, -8), (12, 0), (0, 12), (-12, 0), (0, -12)]:
+        QTest.mouseMove(vp, at(limb[0] + dx, limb[1] + dy))
+        hover = window.model.hover
+        if hover is not None and hover.cut is not None and hover.joint_point is None:
+            break
+
+
+def _drag(app, window, at, limb, angle, drag_png: Path) -> tuple[float, float]:
+    """Press on the limb and turn it by ``angle`` in 12 moves (saving the middle frame), release with Shift."""
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    canvas, vp = window.canvas, window.canvas.viewport()
+    sel = window.model.selection
+    cx, cy = sel.point.x, sel.point.y
+    QTest.mousePress(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier, at(*limb))
+    steps = 12
+    for k in range(1, steps + 1):
+        a = math.radians(angle * k / steps)
+        dx, dy = limb[0] - cx, limb[1] - cy
+        # screen-counter-clockwise turn in y-down numbers
+        x, y = cx + dx * math.cos(a) + dy * math.sin(a), cy - dx * math.sin(a) + dy * math.cos(a)
+        QTest.mouseMove(vp, at(x, y))
+        app.processEvents()
+        if k == steps // 2:
+            _save(window, drag_png)
+    QTest.keyPress(canvas, Qt.Key.Key_Shift, Qt.KeyboardModifier.ShiftModifier)  # snap to a round angle
+    QTest.mouseRelease(vp, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.ShiftModifier, at(x, y))
+    _wait(app, window)
+    return x, y
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _arguments(argv)
     joint, limb, angle = JOINT, LIMB, ANGLE
     if args.rotate:
         x, y, tx, ty, angle = (float(v) for v in args.rotate.split(","))
@@ -61,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     if not os.environ.get("DISPLAY"):
         os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-    from PySide6.QtCore import QPointF, QSettings, Qt
+    from PySide6.QtCore import QPointF, QSettings
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QApplication
 
@@ -78,43 +122,18 @@ def main(argv: list[str] | None = None) -> int:
     _wait(app, window)
     window.canvas.fit()
     app.processEvents()
-    canvas, vp = window.canvas, window.canvas.viewport()
 
     def at(x: float, y: float):
-        return canvas.mapFromScene(QPointF(x, y))
+        return window.canvas.mapFromScene(QPointF(x, y))
 
-    left, none = Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier
-    QTest.mouseMove(vp, at(*joint))
-    QTest.mouseClick(vp, left, none, at(*joint))
+    _pick_and_hover(window, at, joint, limb)
     window.panel.angle.setValue(angle)  # the panel shows the bend made below
-    # hover over the limb where no other joint is announced, so that the picture shows the fragment only
-    for dx, dy in [(0, 0), (8, 8), (-8, 8), (8, -8), (-8, -8), (12, 0), (0, 12), (-12, 0), (0, -12)]:
-        QTest.mouseMove(vp, at(limb[0] + dx, limb[1] + dy))
-        hover = window.model.hover
-        if hover is not None and hover.cut is not None and hover.joint_point is None:
-            break
     app.processEvents()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     _save(window, out / f"{args.prefix}-before.png")
-
-    sel = window.model.selection
-    cx, cy = sel.joint_point.x, sel.joint_point.y
-    QTest.mousePress(vp, left, none, at(*limb))
-    steps = 12
-    for k in range(1, steps + 1):
-        a = math.radians(angle * k / steps)
-        dx, dy = limb[0] - cx, limb[1] - cy
-        # screen-counter-clockwise turn in y-down numbers
-        x, y = cx + dx * math.cos(a) + dy * math.sin(a), cy - dx * math.sin(a) + dy * math.cos(a)
-        QTest.mouseMove(vp, at(x, y))
-        app.processEvents()
-        if k == steps // 2:
-            _save(window, out / f"{args.prefix}-drag.png")
-    QTest.keyPress(canvas, Qt.Key.Key_Shift, Qt.KeyboardModifier.ShiftModifier)  # snap to a round angle
-    QTest.mouseRelease(vp, left, Qt.KeyboardModifier.ShiftModifier, at(x, y))
-    _wait(app, window)
-    QTest.mouseMove(vp, at(x + 40, y))
+    x, y = _drag(app, window, at, limb, angle, out / f"{args.prefix}-drag.png")
+    QTest.mouseMove(window.canvas.viewport(), at(x + 40, y))
     app.processEvents()
     _save(window, out / f"{args.prefix}-after.png")
     print(window.undo_stack.undoText(), file=sys.stderr)

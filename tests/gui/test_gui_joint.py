@@ -14,6 +14,7 @@ import pytest
 from medialedit.core.deform import Joint, resolve_joint, snap_joint
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.shape.geometry import rotate_points
+from medialedit.gui.edits import apply_rotation
 from medialedit.gui.model import ViewerModel
 from tests.gui._gui import left, open_and_wait, view_point, wait_idle
 
@@ -57,36 +58,39 @@ def test_model_selects_hovers_and_drags_the_cores_resolved_joint(bent_horse):
     snapped = snap_joint(sk, *click)
     assert (core.point.x, core.point.y) != (snapped.x, snapped.y)
     m = ViewerModel()
-    m.set_document(doc)
-    sel = m.select(*click)
+    m.doc.show(doc)
+    sel = m.picking.select(*click)
     # the selection is what its own rotation resolves to, for every side offered
     for i in range(len(sel.sides)):
-        m.set_side(i)
+        m.picking.set_side(i)
         s = m.selection
-        r = m.rotation_for_selection(10.0)
-        assert _key(Joint(s.joint_point, s.side)) == _key(resolve_joint(sk, r.x, r.y, r.tx, r.ty))
-    m.select(*click)
+        r = m.picking.rotation(10.0)
+        assert _key(Joint(s.point, s.side)) == _key(resolve_joint(sk, r.x, r.y, r.tx, r.ty))
+    m.picking.select(*click)
     # hovering at the click announces the joint the click selects; hovering on the leg, the one a press turns
-    hover = m.hover_at(*click, tolerance=3.0)
-    assert (hover.joint_point.x, hover.joint_point.y) == (m.selection.joint_point.x, m.selection.joint_point.y)
-    hover = m.hover_at(*leg, tolerance=1.0)
+    hover = m.picking.hover_at(*click, tolerance=3.0)
+    assert (hover.joint_point.x, hover.joint_point.y) == (m.selection.point.x, m.selection.point.y)
+    hover = m.picking.hover_at(*leg, tolerance=1.0)
     assert hover.cut is not None and _key(hover.cut.joint) == _key(core)
     # a press on the turned leg: the selection becomes the joint the preview cuts at; the applied step agrees
-    preview = m.begin_drag(*leg)
+    preview = m.drag.begin(*leg)
     assert _key(preview.cut.joint) == _key(core)
-    assert _key(Joint(m.selection.joint_point, m.selection.side)) == _key(core)
+    assert _key(Joint(m.selection.point, m.selection.side)) == _key(core)
     cx, cy = preview.cut.centre
-    m.drag_to(cx + 40.0, cy + 40.0)
-    m.apply(m.finish_drag())
+    m.drag.to(cx + 40.0, cy + 40.0)
+    built = apply_rotation(m.document, m.drag.finish(), with_image=False)
+    m.doc.show(built.document)
+    doc = m.document
     assert len(doc.operations) == 2 and _key(doc.steps[-1].cut.joint) == _key(core)
 
 
 def test_window_draws_the_joint_the_drag_turns_about(qtbot, window, messages):
     from medialedit.gui.app import default_example
 
-    doc = open_and_wait(qtbot, window, default_example())
-    window.apply_rotation(FIRST)
+    open_and_wait(qtbot, window, default_example())
+    window.edits.apply_rotation(FIRST)
     wait_idle(qtbot, window)
+    doc = window.model.document
     assert len(doc.operations) == 1
     leg = tuple(rotate_points(np.array([LEG]), doc.steps[-1].cut.centre, FIRST.angle)[0])
     canvas = window.canvas
@@ -113,5 +117,6 @@ def test_window_draws_the_joint_the_drag_turns_about(qtbot, window, messages):
     assert f"({core.point.x:.1f}, {core.point.y:.1f})" in window.panel.joint_label.text()
     qtbot.mouseRelease(vp, left(), pos=end)
     wait_idle(qtbot, window)
+    doc = window.model.document
     assert messages == [] and len(doc.operations) == 2
     assert _key(doc.steps[-1].cut.joint) == _key(core)

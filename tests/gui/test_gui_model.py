@@ -13,6 +13,7 @@ import pytest
 import shapely
 from hypothesis import given
 from hypothesis import strategies as st
+from PySide6.QtGui import QUndoStack
 from shapely.geometry import Polygon
 
 from medialedit.core.deform import Joint, choose_side, rotate_fragment, snap_joint
@@ -20,8 +21,12 @@ from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
 from medialedit.core.medial.prune import prune
 from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.shape.geometry import rotate_points
-from medialedit.gui.model import LAYERS, Mode, ViewerModel, mouse_angle, snap_angle, wrap_angle
+from medialedit.core.shape.geometry import rotate_points, wrap_angle
+from medialedit.gui.commands import SwapCommand
+from medialedit.gui.dragging import mouse_angle, snap_angle
+from medialedit.gui.edits import apply_rotation
+from medialedit.gui.model import ViewerModel
+from medialedit.gui.state import LAYERS, Mode
 from tests.gui._gui import same_figure
 
 # A T: a horizontal bar (y 100..120) with a stem going up (x 160..180, y 40..100).
@@ -33,8 +38,14 @@ STEM_TIP = (170.0, 48.0)  # a point of the stem's fragment, above the joint
 @pytest.fixture
 def model() -> ViewerModel:
     m = ViewerModel()
-    m.set_document(EditDocument.from_polygon(T_SHAPE, size=(260, 160)))
+    m.doc.show(EditDocument.from_polygon(T_SHAPE, size=(260, 160)))
     return m
+
+
+def apply(model: ViewerModel, rotation: Rotation) -> None:
+    """What the window's job and undo entry do: apply on a snapshot, then show the result."""
+    built = apply_rotation(model.document, rotation, with_image=False)
+    model.doc.show(built.document, rebuild_ms=built.ms)
 
 
 def record(signal) -> list:
@@ -75,11 +86,11 @@ def test_screen_angles_and_snapping():
 
 # ----------------------------------------------------------------------------------- selection, hover
 def test_select_is_the_cores_snapped_joint_and_its_sides(model):
-    calls = record(model.selection_changed)
-    sel = model.select(*STEM)
+    calls = record(model.events.selection_changed)
+    sel = model.picking.select(*STEM)
     sk = model.document.skeleton
     expected = snap_joint(sk, *STEM)
-    assert (sel.joint_point.x, sel.joint_point.y, sel.joint_point.r) == (expected.x, expected.y, expected.r)
+    assert (sel.point.x, sel.point.y, sel.point.r) == (expected.x, expected.y, expected.r)
     assert [(s.edge, s.towards) for s in sel.sides] == [(s.edge, s.towards) for s in sk.sides(expected)]
     assert calls
     # the first side offered is the stem's tip (the smaller fragment): choose_side of a stem point agrees
@@ -88,53 +99,53 @@ def test_select_is_the_cores_snapped_joint_and_its_sides(model):
 
 
 def test_side_target_maps_back_to_each_side(model):
-    model.select(*STEM)
+    model.picking.select(*STEM)
     sk = model.document.skeleton
     for i, side in enumerate(model.selection.sides):
-        model.set_side(i)
-        tx, ty = model.side_target(model.selection.side)
-        back = choose_side(sk, model.selection.joint_point, tx, ty)
+        model.picking.set_side(i)
+        tx, ty = model.selection.target
+        back = choose_side(sk, model.selection.point, tx, ty)
         assert (back.edge, back.towards) == (side.edge, side.towards)
 
 
 def test_click_selects_near_the_skeleton_chooses_side_inside_and_clears_outside(model):
-    model.click_at(*STEM, tolerance=3.0)
+    model.picking.click_at(*STEM, tolerance=3.0)
     assert model.selection is not None
     first = model.selection.side_index
     # a click inside the bar, far from the skeleton at this tolerance: the side whose fragment holds it
-    model.click_at(60.0, 103.0, tolerance=1.0)
+    model.picking.click_at(60.0, 103.0, tolerance=1.0)
     sk = model.document.skeleton
-    side = choose_side(sk, model.selection.joint_point, 60.0, 103.0)
+    side = choose_side(sk, model.selection.point, 60.0, 103.0)
     assert (model.selection.side.edge, model.selection.side.towards) == (side.edge, side.towards)
     assert model.selection.side_index != first
-    model.click_at(5.0, 5.0, tolerance=3.0)  # empty canvas
+    model.picking.click_at(5.0, 5.0, tolerance=3.0)  # empty canvas
     assert model.selection is None
 
 
 def test_hover_near_skeleton_shows_joint_and_fragment(model):
-    h = model.hover_at(STEM[0] + 1.0, STEM[1], tolerance=3.0)
+    h = model.picking.hover_at(STEM[0] + 1.0, STEM[1], tolerance=3.0)
     expected = snap_joint(model.document.skeleton, STEM[0] + 1.0, STEM[1])
     assert h.joint_point is not None and (h.joint_point.x, h.joint_point.y) == (expected.x, expected.y)
     assert h.cut is None  # nothing selected yet: no fragment to show
     assert h.radius == pytest.approx(model.document.skeleton.nearest_point(STEM[0] + 1.0, STEM[1]).r)
-    model.select(*STEM)
-    h = model.hover_at(*STEM_TIP, tolerance=1.0)
+    model.picking.select(*STEM)
+    h = model.picking.hover_at(*STEM_TIP, tolerance=1.0)
     cut = model.document.begin_preview(*STEM, *STEM_TIP)
     assert h.cut is not None and same_figure(h.cut.moving, cut.moving)
     # the moving fragment holds the hovered point, the rest does not
     assert h.cut.moving.buffer(1e-6).covers(shapely.Point(*STEM_TIP))
-    h = model.hover_at(5.0, 5.0, tolerance=3.0)
+    h = model.picking.hover_at(5.0, 5.0, tolerance=3.0)
     assert h.joint_point is None and h.radius is None
 
 
 # ------------------------------------------------------------------------------------------- drag
 def test_drag_preview_follows_core_and_release_applies_the_same_rotation(model):
-    model.select(*STEM)
-    calls = record(model.preview_changed)
-    model.begin_drag(*STEM_TIP)
+    model.picking.select(*STEM)
+    calls = record(model.events.preview_changed)
+    model.drag.begin(*STEM_TIP)
     cx, cy = model.preview.cut.centre
     target = (cx + 30.0, cy - 10.0)
-    angle = model.drag_to(*target)
+    angle = model.drag.to(*target)
     expected_angle = math.degrees(math.atan2(-(target[1] - cy), target[0] - cx)) - math.degrees(
         math.atan2(-(STEM_TIP[1] - cy), STEM_TIP[0] - cx)
     )
@@ -142,12 +153,12 @@ def test_drag_preview_follows_core_and_release_applies_the_same_rotation(model):
     cut = model.document.begin_preview(*STEM, *STEM_TIP)
     assert same_figure(model.preview.figure, cut.figure_at(angle))
     assert len(calls) >= 2
-    rotation = model.finish_drag()
+    rotation = model.drag.finish()
     assert model.preview.released and model.preview.angle == angle  # shown until the result is
-    assert model.drag_to(*STEM_TIP) == angle and model.finish_drag() is None
+    assert model.drag.to(*STEM_TIP) == angle and model.drag.finish() is None
     assert rotation == Rotation(*STEM, *STEM_TIP, angle)
     before = model.document.figure
-    model.apply(rotation)
+    apply(model, rotation)
     assert model.preview is None
     # the core, called directly, gives the same new figure
     sk = build_skeleton(before)
@@ -156,68 +167,72 @@ def test_drag_preview_follows_core_and_release_applies_the_same_rotation(model):
     assert same_figure(model.document.figure, expected)
     assert not same_figure(model.document.figure, before)
     assert model.document.operations == (rotation,)
-    assert model.rebuild_ms is not None and model.rebuild_ms >= 0
+    assert model.doc.rebuild_ms is not None and model.doc.rebuild_ms >= 0
 
 
 def test_shift_snaps_and_escape_cancels(model):
-    model.select(*STEM)
-    model.begin_drag(*STEM_TIP)
+    model.picking.select(*STEM)
+    model.drag.begin(*STEM_TIP)
     cx, cy = model.preview.cut.centre
-    angle = model.drag_to(cx + 20.0, cy - 13.0, snap=True)
+    angle = model.drag.to(cx + 20.0, cy - 13.0, snap=True)
     assert angle % 15.0 == pytest.approx(0.0) and angle != 0.0
     assert same_figure(model.preview.figure, model.preview.cut.figure_at(angle))
-    model.cancel_drag()
-    assert model.preview is None and model.finish_drag() is None
+    model.drag.cancel()
+    assert model.preview is None and model.drag.finish() is None
     assert model.document.operations == ()
 
 
 def test_numeric_rotation_of_selected_side(model):
-    model.select(*STEM)
-    rotation = model.rotation_for_selection(30.0)
+    model.picking.select(*STEM)
+    rotation = model.picking.rotation(30.0)
     sk = model.document.skeleton
-    joint = Joint(model.selection.joint_point, model.selection.side)
+    joint = Joint(model.selection.point, model.selection.side)
     expected = rotate_fragment(sk, joint, 30.0)
-    model.apply(rotation)
-    assert same_figure(model.document.figure, expected)
-    model.undo()
-    assert same_figure(model.document.figure, sk.figure)
-    model.redo()
-    assert same_figure(model.document.figure, expected)
+    before = model.document
+    built = apply_rotation(before, rotation, with_image=False)
+    stack = QUndoStack()
+    stack.push(SwapCommand(model, before, built.document, "rotate"))  # the push shows the result
+    assert model.document is built.document and same_figure(model.document.figure, expected)
+    assert before.operations == () and same_figure(before.figure, sk.figure)  # the shown one never changes
+    stack.undo()
+    assert model.document is before and same_figure(model.document.figure, sk.figure)
+    stack.redo()
+    assert same_figure(model.document.figure, expected) and model.document.operations == (rotation,)
 
 
 def test_drag_without_selection_and_loop_joint_are_refused():
     m = ViewerModel()
     with pytest.raises(MedialEditError):
-        m.begin_drag(1.0, 1.0)
+        m.drag.begin(1.0, 1.0)
     ring = Polygon([(10, 10), (90, 10), (90, 90), (10, 90)], [[(30, 30), (30, 70), (70, 70), (70, 30)]])
     ring = shapely.orient_polygons(ring)
     sk = build_skeleton(ring)
-    m.set_document(EditDocument(ring, sk, size=(100, 100)))
-    m.select(50.0, 20.0)  # on the loop around the hole
+    m.doc.show(EditDocument(ring, sk, size=(100, 100)))
+    m.picking.select(50.0, 20.0)  # on the loop around the hole
     with pytest.raises(DeformationError):
-        m.begin_drag(50.0, 12.0)
+        m.drag.begin(50.0, 12.0)
     assert m.preview is None and m.document.operations == ()
     with pytest.raises(DeformationError):
-        m.rotation_for_selection(float("nan"))  # a bad angle is refused by the core's Rotation
+        m.picking.rotation(float("nan"))  # a bad angle is refused by the core's Rotation
     with pytest.raises(DeformationError):
-        m.apply(m.rotation_for_selection(20.0))
+        apply(m, m.picking.rotation(20.0))
     assert m.document.operations == () and same_figure(m.document.figure, ring)
 
 
 # -------------------------------------------------------------------------------- layers, pruning
 def test_layers_and_prune_threshold(model):
-    assert set(model.layers) == set(LAYERS)
-    calls = record(model.layers_changed)
-    model.set_layer("circles", True)
-    assert model.layers["circles"] and calls
+    assert set(model.view.layers) == set(LAYERS)
+    calls = record(model.events.layers_changed)
+    model.view.set_layer("circles", True)
+    assert model.view.layers["circles"] and calls
     with pytest.raises(KeyError):
-        model.set_layer("nonsense", True)
-    pruned = record(model.prune_changed)
+        model.view.set_layer("nonsense", True)
+    pruned = record(model.events.prune_changed)
     for eps in (0.0, 3.0, 12.0):
-        model.set_prune_eps(eps)
-        assert np.array_equal(model.shown_edges, prune(model.document.skeleton, eps))
+        model.view.set_prune_eps(eps)
+        assert np.array_equal(model.view.shown_edges, prune(model.document.skeleton, eps))
     assert len(pruned) == 3
-    info = model.figure_info()
+    info = model.doc.figure_info()
     assert info["components"] == 1 and info["holes"] == 0
     assert info["vertices"] == len(model.document.skeleton.nodes)
     # the T's outline: 8 corners (shapely's count of its exterior ring, less the closing point)
@@ -229,16 +244,16 @@ def test_draw_polygon_points_and_mode():
     m = ViewerModel()
     m.set_mode(Mode.DRAW)
     for p in [(10, 10), (60, 12), (99, 99), (55, 70)]:
-        m.draw_add(*p)
-    m.draw_pop()
-    m.draw_move(30, 40)
-    assert m.draw_cursor == (30.0, 40.0)
-    pts = m.draw_take()
+        m.draft.add(*p)
+    m.draft.pop()
+    m.draft.move(30, 40)
+    assert m.draft.cursor == (30.0, 40.0)
+    pts = m.draft.take()
     assert pts.tolist() == [[10, 10], [60, 12], [99, 99]]
-    assert m.draw_points == [] and m.draw_cursor is None
-    m.draw_add(1, 1)
+    assert m.draft.points == [] and m.draft.cursor is None
+    m.draft.add(1, 1)
     m.set_mode(Mode.ROTATE)  # leaving draw mode discards a half-drawn polygon
-    assert m.draw_points == []
+    assert m.draft.points == []
 
 
 def test_a_spur_named_by_the_core_gives_way_to_a_shown_side():
@@ -252,24 +267,25 @@ def test_a_spur_named_by_the_core_gives_way_to_a_shown_side():
     ring = normalize_figure(ring)
     sk = build_skeleton(ring)
     m = ViewerModel()
-    m.set_document(EditDocument(ring, sk, size=(120, 120)))
-    shown = prune(sk, m.prune_eps)
+    m.doc.show(EditDocument(ring, sk, size=(120, 120)))
+    shown = prune(sk, m.view.prune_eps)
     for node in np.flatnonzero(np.asarray(sk.node_degree) >= 3):
         x, y = sk.nodes[node]
-        sel = m.select(float(x), float(y))
-        if sel.joint_point.node is None:
+        sel = m.picking.select(float(x), float(y))
+        if sel.point.node is None:
             continue
         spurs = [s for s in sel.sides if not shown[s.edge]]
         if not spurs:
             continue
         tip = sk.nodes[spurs[0].towards]  # the corner end of the spur: choose_side names the spur there
-        named = choose_side(sk, sel.joint_point, *tip)
+        named = choose_side(sk, sel.point, *tip)
         assert not shown[named.edge]
-        side, target = m.side_at(*tip)
+        press = m.selection.towards(*tip)
+        side, target = press.side, press.target
         assert shown[side.edge]
-        back = choose_side(sk, sel.joint_point, *target)
+        back = choose_side(sk, sel.point, *target)
         assert (back.edge, back.towards) == (side.edge, side.towards)
         with pytest.raises(DeformationError):  # the shown sides run round the hole: refused, not a sliver
-            m.begin_drag(*tip)
+            m.drag.begin(*tip)
         return
     pytest.fail("no vertex with a pruned spur on the ring")

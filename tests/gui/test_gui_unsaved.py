@@ -11,7 +11,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 from medialedit.core.edit.document import EditDocument, Rotation
-from medialedit.gui.model import Mode
+from medialedit.gui.state import Mode
 from tests.gui._gui import JOINT, TIP, open_and_wait, same_figure, wait_idle
 
 B = QMessageBox.StandardButton
@@ -52,10 +52,11 @@ def dialogs(monkeypatch):
 
 
 def rotated(qtbot, window, path):
-    doc = open_and_wait(qtbot, window, path)
-    window.apply_rotation(Rotation(*JOINT, *TIP, 30.0))
+    opened = open_and_wait(qtbot, window, path)
+    window.edits.apply_rotation(Rotation(*JOINT, *TIP, 30.0))
     wait_idle(qtbot, window)
-    assert len(doc.operations) == 1 and window.has_unsaved_changes()
+    doc = window.model.document
+    assert opened.operations == () and len(doc.operations) == 1 and window.files.has_unsaved_changes()
     return doc
 
 
@@ -68,17 +69,16 @@ def test_nothing_is_asked_without_unsaved_rotations(qtbot, window, t_png, answer
     wait_idle(qtbot, window)
     assert shown == ["open"]
     # a rotation undone is no change; one saved in a session is none either
-    doc = window.model.document
-    window.apply_rotation(Rotation(*JOINT, *TIP, 30.0))
+    window.edits.apply_rotation(Rotation(*JOINT, *TIP, 30.0))
     wait_idle(qtbot, window)
     window.act_undo.trigger()
     wait_idle(qtbot, window)
-    assert doc.operations == () and not window.has_unsaved_changes()
+    assert window.model.document.operations == () and not window.files.has_unsaved_changes()
     window.act_redo.trigger()
     replies["save"].append(str(tmp_path / "kept.json"))
     qtbot.keyClick(window, Qt.Key.Key_S, Qt.KeyboardModifier.ControlModifier)
     wait_idle(qtbot, window)
-    assert not window.has_unsaved_changes()
+    assert not window.files.has_unsaved_changes()
     window.act_new.trigger()
     assert window.model.document is None and window.model.mode is Mode.DRAW
     assert window.close() and asked == []
@@ -107,7 +107,7 @@ def test_close_cancel_discard_and_save(qtbot, window, t_png, answers, dialogs, t
     assert window.close() and not window.isVisible()
     again = EditDocument.load_session(session)
     assert again.operations == doc.operations and same_figure(again.figure, doc.figure)
-    assert not window.has_unsaved_changes() and len(asked) == 4
+    assert not window.files.has_unsaved_changes() and len(asked) == 4
 
 
 def test_close_discard(qtbot, window, t_png, answers):
@@ -136,8 +136,8 @@ def test_open_asks_first(qtbot, window, t_png, colour_png, answers, dialogs):
     replies["open"].append(colour_png)
     window.act_open.trigger()
     wait_idle(qtbot, window)
-    assert shown == ["open"] and window.current_path == colour_png and window.model.document is not doc
-    assert len(asked) == 3 and not window.has_unsaved_changes()
+    assert shown == ["open"] and window.files.current_path == colour_png and window.model.document is not doc
+    assert len(asked) == 3 and not window.files.has_unsaved_changes()
 
 
 def test_new_drawing_asks_first(qtbot, window, t_png, answers):
@@ -150,4 +150,4 @@ def test_new_drawing_asks_first(qtbot, window, t_png, answers):
     queue.append(B.Discard)
     window.act_new.trigger()
     assert window.model.document is None and window.model.mode is Mode.DRAW
-    assert window.undo_stack.count() == 0 and window.current_path is None and len(asked) == 2
+    assert window.undo_stack.count() == 0 and window.files.current_path is None and len(asked) == 2

@@ -20,7 +20,7 @@ from PySide6.QtWidgets import QApplication, QFileDialog
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.output.export import export_png, export_svg
 from medialedit.core.shape.figure import figure_from_points
-from medialedit.gui.model import Mode
+from medialedit.gui.state import Mode
 from tests.gui._gui import JOINT, TIP, drag, left, open_and_wait, same_figure, scene_point, view_point, wait_idle
 
 AWAY = (205.0, 58.0)  # where the drag ends
@@ -66,37 +66,37 @@ def pick_and_drag(qtbot, window):
 def test_open_pick_drag_rotate_undo_redo(qtbot, window, t_png, messages):
     doc = open_and_wait(qtbot, window, t_png)
     initial = doc.figure
-    assert window.model.image_rgba is not None and window.model.image_rgba.shape == (160, 260, 4)
+    assert window.model.doc.image is not None and window.model.doc.image.shape == (160, 260, 4)
     rotation = pick_and_drag(qtbot, window)
     assert messages == []
-    assert len(doc.operations) == 1
-    got = doc.operations[0]
+    assert len(window.model.document.operations) == 1
+    got = window.model.document.operations[0]
     assert (got.x, got.y, got.tx, got.ty) == pytest.approx((rotation.x, rotation.y, rotation.tx, rotation.ty))
     assert got.angle == pytest.approx(rotation.angle, abs=1e-9)
     assert -80 < got.angle < -40  # the stem leans to the right: clockwise on screen
     # the core on the same input gives the same figure
     oracle = EditDocument.from_image(t_png)
     oracle.apply(rotation)
-    assert same_figure(doc.figure, oracle.figure)
-    assert not same_figure(doc.figure, initial)
+    assert same_figure(window.model.document.figure, oracle.figure)
+    assert not same_figure(window.model.document.figure, initial)
     entry = re.fullmatch(r"Rotate (-?\d+(?:\.\d)?) deg at \(170, 70\)", window.undo_stack.undoText())
     assert entry and float(entry.group(1)) == pytest.approx(got.angle, abs=0.05)
     # undo and redo, through the shortcuts
     qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
     wait_idle(qtbot, window)
-    assert doc.operations == () and same_figure(window.model.document.figure, initial)
+    assert window.model.document.operations == () and same_figure(window.model.document.figure, initial)
     qtbot.keyClick(window, Qt.Key.Key_Y, Qt.KeyboardModifier.ControlModifier)
     wait_idle(qtbot, window)
-    assert len(doc.operations) == 1 and same_figure(window.model.document.figure, oracle.figure)
+    assert len(window.model.document.operations) == 1 and same_figure(window.model.document.figure, oracle.figure)
     window.act_undo.trigger()
     window.act_redo.trigger()
     wait_idle(qtbot, window)
-    assert len(doc.operations) == 1
+    assert len(window.model.document.operations) == 1
     qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
-    assert doc.operations == ()
+    assert window.model.document.operations == ()
     qtbot.keyClick(window, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier)
     wait_idle(qtbot, window)
-    assert len(doc.operations) == 1 and same_figure(window.model.document.figure, oracle.figure)
+    assert len(window.model.document.operations) == 1 and same_figure(window.model.document.figure, oracle.figure)
 
 
 def test_hover_highlights_joint_and_fragment(qtbot, window, t_png):
@@ -119,7 +119,7 @@ def test_hover_highlights_joint_and_fragment(qtbot, window, t_png):
 
 
 def test_escape_cancels_and_shift_snaps(qtbot, window, t_png):
-    doc = open_and_wait(qtbot, window, t_png)
+    open_and_wait(qtbot, window, t_png)
     canvas = window.canvas
     vp = canvas.viewport()
     qtbot.mouseClick(vp, left(), pos=view_point(canvas, *JOINT))
@@ -131,7 +131,7 @@ def test_escape_cancels_and_shift_snaps(qtbot, window, t_png):
     assert window.model.preview is None
     qtbot.mouseRelease(vp, left(), pos=end)
     wait_idle(qtbot, window)
-    assert doc.operations == ()
+    assert window.model.document.operations == ()
     # Shift: the angle snaps to 15 degrees
     qtbot.mousePress(vp, left(), pos=start)
     send_move(vp, start + QPoint(10, 0))
@@ -146,14 +146,14 @@ def test_escape_cancels_and_shift_snaps(qtbot, window, t_png):
     assert window.model.preview.angle == angle
     qtbot.mouseRelease(vp, left(), Qt.KeyboardModifier.ShiftModifier, end)
     wait_idle(qtbot, window)
-    assert doc.operations[-1].angle % 15.0 == pytest.approx(0.0)
+    assert window.model.document.operations[-1].angle % 15.0 == pytest.approx(0.0)
 
 
 def test_numeric_angle_apply(qtbot, window, t_png, messages):
-    doc = open_and_wait(qtbot, window, t_png)
+    open_and_wait(qtbot, window, t_png)
     canvas = window.canvas
     qtbot.mouseClick(window.panel.apply_button, left())  # disabled without a selection: nothing happens
-    window.apply_angle(30.0)
+    window.edits.apply_angle(30.0)
     assert messages and "no joint selected" in messages[-1][1]
     click = view_point(canvas, *JOINT)
     qtbot.mouseClick(canvas.viewport(), left(), pos=click)
@@ -161,12 +161,12 @@ def test_numeric_angle_apply(qtbot, window, t_png, messages):
     window.panel.angle.setValue(30.0)
     qtbot.mouseClick(window.panel.apply_button, left())
     wait_idle(qtbot, window)
-    assert len(doc.operations) == 1 and doc.operations[0].angle == 30.0
+    assert len(window.model.document.operations) == 1 and window.model.document.operations[0].angle == 30.0
     oracle = EditDocument.from_image(t_png)
     from medialedit.core.deform import Joint, rotate_fragment
 
-    expected = rotate_fragment(oracle.skeleton, Joint(sel.joint_point, sel.side), 30.0)
-    assert same_figure(doc.figure, expected)
+    expected = rotate_fragment(oracle.skeleton, Joint(sel.point, sel.side), 30.0)
+    assert same_figure(window.model.document.figure, expected)
 
 
 def test_draw_polygon_with_keys_and_double_click(qtbot, window, t_png, messages):
@@ -181,7 +181,7 @@ def test_draw_polygon_with_keys_and_double_click(qtbot, window, t_png, messages)
         qtbot.mouseClick(vp, left(), pos=p)
     qtbot.mouseClick(vp, left(), pos=view_point(canvas, 10, 10))
     qtbot.keyClick(canvas, Qt.Key.Key_Backspace)  # removes the stray last vertex
-    assert len(window.model.draw_points) == len(corners)
+    assert len(window.model.draft.points) == len(corners)
     points = np.array([scene_point(canvas, p) for p in clicks])
     qtbot.keyClick(canvas, Qt.Key.Key_Return)
     wait_idle(qtbot, window)
@@ -206,7 +206,7 @@ def test_draw_polygon_with_keys_and_double_click(qtbot, window, t_png, messages)
     window.act_draw.trigger()
     qtbot.mouseClick(vp, left(), pos=tri[0])
     qtbot.keyClick(canvas, Qt.Key.Key_Escape)
-    assert window.model.draw_points == []
+    assert window.model.draft.points == []
 
 
 def test_self_intersecting_polygon_repaired_and_degenerate_refused(qtbot, window, messages):
@@ -236,8 +236,9 @@ def test_self_intersecting_polygon_repaired_and_degenerate_refused(qtbot, window
 
 
 def test_exports_match_the_core(qtbot, window, t_png, tmp_path, monkeypatch):
-    doc = open_and_wait(qtbot, window, t_png)
+    open_and_wait(qtbot, window, t_png)
     pick_and_drag(qtbot, window)
+    doc = window.model.document
     targets = iter([str(tmp_path / "gui.png"), str(tmp_path / "gui.svg")])
     monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (next(targets), "")))
     qtbot.keyClick(window, Qt.Key.Key_E, Qt.KeyboardModifier.ControlModifier)
@@ -248,17 +249,18 @@ def test_exports_match_the_core(qtbot, window, t_png, tmp_path, monkeypatch):
     export_svg(
         doc,
         tmp_path / "core.svg",
-        full=window.model.layers["full"],
-        circles=window.model.layers["circles"],
-        prune_eps=window.model.prune_eps,
+        full=window.model.view.layers["full"],
+        circles=window.model.view.layers["circles"],
+        prune_eps=window.model.view.prune_eps,
     )
     assert (tmp_path / "gui.png").read_bytes() == (tmp_path / "core.png").read_bytes()
     assert (tmp_path / "gui.svg").read_text() == (tmp_path / "core.svg").read_text()
 
 
 def test_session_save_and_reopen(qtbot, window, t_png, tmp_path, monkeypatch):
-    doc = open_and_wait(qtbot, window, t_png)
+    open_and_wait(qtbot, window, t_png)
     pick_and_drag(qtbot, window)
+    doc = window.model.document
     session = str(tmp_path / "edit.json")
     monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (session, "")))
     qtbot.keyClick(window, Qt.Key.Key_S, Qt.KeyboardModifier.ControlModifier)
@@ -274,7 +276,8 @@ def test_session_save_and_reopen(qtbot, window, t_png, tmp_path, monkeypatch):
     assert window.undo_stack.count() == 1  # the session's rotation can be undone
     window.act_undo.trigger()
     wait_idle(qtbot, window)
-    assert again.operations == () and same_figure(again.figure, again.initial_figure)
+    undone = window.model.document
+    assert undone.operations == () and same_figure(undone.figure, again.initial_figure)
 
 
 def test_bad_files_give_a_message_and_keep_the_document(qtbot, window, t_png, tmp_path, messages):
@@ -288,7 +291,7 @@ def test_bad_files_give_a_message_and_keep_the_document(qtbot, window, t_png, tm
         wait_idle(qtbot, window)
         assert window.model.document is doc
     assert len(messages) == 3 and all(kind == "warning" and "\n" not in text for kind, text in messages)
-    assert window.current_path == t_png
+    assert window.files.current_path == t_png
 
 
 def test_recent_files_settings_and_drop(qtbot, window, t_png, tmp_path):
@@ -300,17 +303,17 @@ def test_recent_files_settings_and_drop(qtbot, window, t_png, tmp_path):
         QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.NoButton, Qt.KeyboardModifier.NoModifier
     )
     window.dropEvent(event)
-    qtbot.waitUntil(lambda: window.current_path == str(drop_target), timeout=30_000)
+    qtbot.waitUntil(lambda: window.files.current_path == str(drop_target), timeout=30_000)
     wait_idle(qtbot, window)
     open_and_wait(qtbot, window, t_png)
     import os
 
-    assert window.recent_files()[:2] == [os.path.abspath(t_png), os.path.abspath(drop_target)]
-    window._fill_recent()
+    assert window.files.recent_files()[:2] == [os.path.abspath(t_png), os.path.abspath(drop_target)]
+    window.files.fill_recent()
     titles = [a.text() for a in window.recent_menu.actions()]
     assert titles[:2] == [os.path.abspath(t_png), os.path.abspath(drop_target)]
-    window.model.set_layer("circles", True)
-    window.model.set_layer("outline", False)
+    window.model.view.set_layer("circles", True)
+    window.model.view.set_layer("outline", False)
     window.panel.eps_slider.setValue(42)
     window.close()
     assert window.settings.value("window/geometry") is not None
@@ -319,9 +322,9 @@ def test_recent_files_settings_and_drop(qtbot, window, t_png, tmp_path):
 
     again = MainWindow(window.settings)
     qtbot.addWidget(again)
-    assert again.model.layers == window.model.layers and again.model.prune_eps == pytest.approx(4.2)
+    assert again.model.view.layers == window.model.view.layers and again.model.view.prune_eps == pytest.approx(4.2)
     assert again.panel.layer_boxes["circles"].isChecked() and not again.layer_actions["outline"].isChecked()
-    assert again.recent_files()[0] == os.path.abspath(t_png)
+    assert again.files.recent_files()[0] == os.path.abspath(t_png)
 
 
 def test_zoom_pan_fit_and_layers(qtbot, window, t_png):
@@ -366,11 +369,11 @@ def test_zoom_pan_fit_and_layers(qtbot, window, t_png):
 
     window.panel.eps_slider.setValue(80)
     doc = window.model.document
-    assert window.model.prune_eps == pytest.approx(8.0)
-    assert np.array_equal(window.model.shown_edges, prune(doc.skeleton, 8.0))
+    assert window.model.view.prune_eps == pytest.approx(8.0)
+    assert np.array_equal(window.model.view.shown_edges, prune(doc.skeleton, 8.0))
     n_kept = sum(len(lines) for _, lines in canvas.pruned_item.kept)
     offsets = np.asarray(doc.skeleton.edge_offsets)
-    shown = np.flatnonzero(window.model.shown_edges)
+    shown = np.flatnonzero(window.model.view.shown_edges)
     assert n_kept == int(sum(offsets[e + 1] - offsets[e] - 1 for e in shown))
 
 
@@ -379,7 +382,7 @@ def test_default_example_opens(qtbot, window):
 
     path = default_example()
     doc = open_and_wait(qtbot, window, path)
-    info = window.model.figure_info()
+    info = window.model.doc.figure_info()
     assert info["components"] >= 1 and info["vertices"] == len(doc.skeleton.nodes)
     assert window.panel.info_labels["vertices"].text() == str(len(doc.skeleton.nodes))
     assert window.panel.info_labels["rebuild"].text().endswith("ms")

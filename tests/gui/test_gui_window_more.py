@@ -95,7 +95,7 @@ def test_joint_on_a_loop_and_drag_without_joint_are_refused(qtbot, window, ring_
     drag(qtbot, canvas, view_point(canvas, 60, 14), view_point(canvas, 90, 20))
     wait_idle(qtbot, window)
     assert len(messages) == 2 and "loop" in messages[1][1]
-    assert doc.operations == () and same_figure(doc.figure, before)
+    assert window.model.document is doc and doc.operations == () and same_figure(doc.figure, before)
     # a click on nothing clears the selection and says so in the status bar
     qtbot.mouseClick(vp, left(), pos=view_point(canvas, 2, 2))
     assert window.model.selection is None and "nothing under the cursor" in window.statusBar().currentMessage()
@@ -134,7 +134,7 @@ def test_run_editor_opens_the_default_example(qtbot, tmp_path, monkeypatch):
         w = windows[0]
         qtbot.addWidget(w)
         qtbot.waitUntil(lambda: w.idle and w.model.document is not None, timeout=30_000)
-        seen.update(path=w.current_path, title=w.windowTitle(), image=w.model.image_rgba is not None)
+        seen.update(path=w.files.current_path, title=w.windowTitle(), image=w.model.doc.image is not None)
         w.close()
         return 7
 
@@ -164,9 +164,7 @@ def test_slow_work_runs_off_the_ui_thread(qtbot, window, t_png, monkeypatch):
     import threading
     import time
 
-    from medialedit.gui import window as window_module
-
-    real = window_module.EditDocument.from_image
+    real = EditDocument.from_image
     threads = []
 
     def slow(path, mask_options=None):
@@ -174,7 +172,7 @@ def test_slow_work_runs_off_the_ui_thread(qtbot, window, t_png, monkeypatch):
         time.sleep(0.6)
         return real(path, mask_options)
 
-    monkeypatch.setattr(window_module.EditDocument, "from_image", staticmethod(slow))
+    monkeypatch.setattr(EditDocument, "from_image", staticmethod(slow))
     t0 = time.perf_counter()
     window.open_path(t_png)
     assert time.perf_counter() - t0 < 0.3  # returned at once

@@ -31,11 +31,13 @@ from PySide6.QtWidgets import QApplication, QFileDialog, QGraphicsItem
 from shiboken6 import isValid
 
 from medialedit.core.deform import Cut
+from medialedit.core.deform.pick import MAX_SHARED_CUTS as MAX_CUTS
 from medialedit.core.edit.document import EditDocument
 from medialedit.core.shape.geometry import rotate_points
 from medialedit.gui import jobs as jobs_module
 from medialedit.gui.app import REPO_EXAMPLES, default_example
-from medialedit.gui.model import MAX_CUTS, ViewerModel
+from medialedit.gui.dragging import Dragging
+from medialedit.gui.picking import Picking
 from tests.gui._gui import left, open_and_wait, same_figure, view_point, wait_idle
 
 DRAGS = 100
@@ -81,17 +83,19 @@ def swallowed(monkeypatch):
     """Exceptions raised by the model's entry points that the canvas calls (it turns them into messages or
     ignores a frame); recorded here so that the soak sees them."""
     seen: list[tuple[str, BaseException]] = []
-    for name in ("hover_at", "click_at", "begin_drag", "drag_to", "finish_drag", "cancel_drag"):
-        real = getattr(ViewerModel, name)
+    entry_points = [(Picking, "hover_at"), (Picking, "click_at")]
+    entry_points += [(Dragging, name) for name in ("begin", "to", "finish", "cancel")]
+    for part, name in entry_points:
+        real = getattr(part, name)
 
-        def wrapped(self, *args, _real=real, _name=name, **kwargs):
+        def wrapped(self, *args, _real=real, _name=f"{part.__name__}.{name}", **kwargs):
             try:
                 return _real(self, *args, **kwargs)
             except BaseException as err:
                 seen.append((_name, err))
                 raise
 
-        monkeypatch.setattr(ViewerModel, name, wrapped)
+        monkeypatch.setattr(part, name, wrapped)
     return seen
 
 
@@ -120,7 +124,7 @@ def census(window) -> dict[str, int]:
         "live cuts": _live(Cut),
         "retired jobs": len(window.jobs._retired),
         "running jobs": len(window.jobs._running),
-        "cached cuts": len(window.model._cuts),
+        "cached cuts": len(window.model.picking.cuts()),
         "cached paths": len(window.canvas.overlay._paths),
     }
 
@@ -141,7 +145,7 @@ def one_drag(qtbot, window, joint, limb0, angle) -> None:
     qtbot.mouseClick(vp, left(), pos=view_point(canvas, *joint))
     sel = window.model.selection
     assert sel is not None, f"no joint picked at {joint}"
-    c = (sel.joint_point.x, sel.joint_point.y)
+    c = (sel.point.x, sel.point.y)
     qtbot.mousePress(vp, left(), pos=view_point(canvas, *limb))
     for k in range(0, FRAMES + 1):
         p = rotate_points(np.array([limb]), c, turn * k / FRAMES)[0] if k else limb + (3.0, 3.0)
@@ -155,12 +159,12 @@ def one_drag(qtbot, window, joint, limb0, angle) -> None:
 def run_session(qtbot, window, script, drags, joints, exceptions, swallowed, messages) -> list[dict[str, int]]:
     """``drags`` drags over ``joints`` in turn with the undo/redo pattern; a census every CHECK_EVERY drags."""
     samples = []
-    doc = window.model.document
     for i in range(drags):
         joint, limb, angle = joints[i % len(joints)]
-        before = len(doc.operations)
+        before = len(window.model.document.operations)
         one_drag(qtbot, window, joint, limb, angle)
-        assert len(doc.operations) == before + 1, f"drag {i} at {joint} was not applied: {messages}"
+        applied = len(window.model.document.operations)
+        assert applied == before + 1, f"drag {i} at {joint} was not applied: {messages}"
         script.push()
         for action in UNDO_REDO[i % 4]:
             if action == "undo":
@@ -171,7 +175,7 @@ def run_session(qtbot, window, script, drags, joints, exceptions, swallowed, mes
                 script.redo()
             wait_idle(qtbot, window)
         assert window.undo_stack.count() == script.entries and window.undo_stack.index() == script.index
-        assert len(doc.operations) == script.index
+        assert len(window.model.document.operations) == script.index
         if (i + 1) % CHECK_EVERY == 0:
             assert not exceptions, f"exceptions in Qt after drag {i}: {exceptions}"
             assert not swallowed, f"exceptions the canvas swallowed after drag {i}: {swallowed}"
@@ -222,11 +226,11 @@ def test_soak_100_drags_with_undo_redo(qtbot, window, messages, swallowed, monke
     assert script.index == DRAGS // 2  # the pattern leaves one rotation in two applied
     # the core replaying the applied rotations makes the figure the window shows
     oracle = EditDocument.from_image(path)
-    for rotation in doc.operations:
+    for rotation in window.model.document.operations:
         oracle.apply(rotation)
     assert same_figure(window.model.document.figure, oracle.figure)
     horse_s = time.perf_counter() - t0
-    gone = weakref.ref(doc)
+    gone = [weakref.ref(doc), weakref.ref(window.model.document)]  # the one opened, the one shown last
     del doc, oracle
 
     # the colour lizard, opened with Ctrl+O: the unsaved rotations are asked about (answered Discard)
@@ -239,7 +243,7 @@ def test_soak_100_drags_with_undo_redo(qtbot, window, messages, swallowed, monke
     colour = window.model.document
     assert colour.source.is_colour
     gc.collect()
-    assert gone() is None  # nothing keeps the horse's document (its history of cuts and figures) alive
+    assert [ref() for ref in gone] == [None, None]  # nothing keeps the horse's documents (cuts, figures) alive
     script = Script()
     with qtbot.captureExceptions() as exceptions:
         more = run_session(qtbot, window, script, 2 * CHECK_EVERY, LIZARD, exceptions, swallowed, messages)
@@ -250,6 +254,7 @@ def test_soak_100_drags_with_undo_redo(qtbot, window, messages, swallowed, monke
             qtbot.keyClick(window, Qt.Key.Key_Z, CTRL)
             wait_idle(qtbot, window)
     assert not exceptions and not swallowed and messages == []
+    assert window.model.document is colour
     assert colour.operations == () and colour.figure.equals_exact(colour.initial_figure, 0.0)
     with capsys.disabled():
         print(
