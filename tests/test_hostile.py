@@ -4,6 +4,7 @@ the command line), writes nothing and overwrites nothing; odd but valid input si
 from __future__ import annotations
 
 import io
+import json
 import math
 import os
 import struct
@@ -18,11 +19,11 @@ from PIL import Image
 from scipy import ndimage
 
 from medialedit.cli import main
-from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, FigureError, MedialEditError
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.output.export import export_png
-from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.medial import build_skeleton
+from medialedit.core.output import export_png
+from medialedit.core.raster import trace_boundary
 
 SENTINEL = b"an earlier result that must survive"
 
@@ -125,8 +126,6 @@ def test_odd_but_valid_files_work(tmp_path, capsys, name):
     src.write_bytes(_odd_but_valid_files()[name])
     code, out, err = _run_cli(["boundary", str(src), "--json", str(tmp_path / "b.json")], capsys)
     assert code == 0, err
-    import json
-
     doc = json.loads((tmp_path / "b.json").read_text())
     # The disc of radius 20 (first frame for the GIF): area near pi r^2, one component, no hole.
     assert doc["figure"]["components"] == 1 and doc["figure"]["holes"] == 0
@@ -343,3 +342,25 @@ def test_paths_are_unicode_safe(tmp_path, capsys):
     code, out, err = _run_cli(["boundary", str(src), "--json", str(tmp_path / "фигура.json")], capsys)
     assert code == 0, err
     assert "components: 1" in out and (tmp_path / "фигура.json").stat().st_size > 0
+
+
+def test_the_api_exports_follow_the_same_rules(tmp_path):
+    # The editor calls these: an export never replaces the document's image, a FIFO, or a read-only file.
+    from medialedit.core.output import export_gif, export_json, export_svg
+
+    src = tmp_path / "disc.png"
+    src.write_bytes(_png_bytes(_disc_image()))
+    doc = EditDocument.from_image(src)
+    os.mkfifo(tmp_path / "fifo")
+    (tmp_path / "ro.svg").write_bytes(SENTINEL)
+    (tmp_path / "ro.svg").chmod(0o444)
+    before = sorted(os.listdir(tmp_path))
+    for write in (export_png, export_svg, export_json, export_gif, EditDocument.save_session):
+        with pytest.raises(MedialEditError, match="input"):
+            write(doc, src)
+        with pytest.raises(MedialEditError, match="FIFO"):
+            write(doc, tmp_path / "fifo")
+        with pytest.raises(MedialEditError, match="read-only"):
+            write(doc, tmp_path / "ro.svg")
+    assert src.read_bytes() == _png_bytes(_disc_image()) and (tmp_path / "ro.svg").read_bytes() == SENTINEL
+    assert sorted(os.listdir(tmp_path)) == before

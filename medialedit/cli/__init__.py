@@ -4,7 +4,8 @@ Every module of this package that defines ``register(subparsers)`` adds one or m
 subcommand's parser gets ``func(args) -> int`` through ``set_defaults``. Errors: a
 :class:`~medialedit.core.errors.MedialEditError` (bad input, refused operation) prints one line on stderr and
 exits with status 2; anything else is an internal error: one line, exit status 1 (``MEDIALEDIT_DEBUG=1``
-shows the traceback).
+shows the traceback). When the reader of standard output goes away (``... --json - | head -c 20``), the
+command stops quietly with status 141, as a process ended by SIGPIPE reports in the shell.
 """
 
 from __future__ import annotations
@@ -18,15 +19,23 @@ from collections.abc import Sequence
 
 from medialedit import __version__
 from medialedit.core.errors import MedialEditError
+from medialedit.core.files import check_regular_file
 
 PROG = "medialedit"
+#: The exit status after a closed pipe on standard output (128 + SIGPIPE).
+EXIT_BROKEN_PIPE = 141
+#: The longest argument-parsing message echoed (an argument of a million characters is not).
+_MAX_MESSAGE = 300
 
 
 class _Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit status 2."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        text = " ".join(message.split())
+        if len(text) > _MAX_MESSAGE:
+            text = text[:_MAX_MESSAGE] + "..."
+        sys.stderr.write(f"{self.prog}: error: {text}\n")
         raise SystemExit(2)
 
 
@@ -54,9 +63,12 @@ def _open_editor(argv: Sequence[str]) -> int:
         sys.stderr.write(f"{PROG}: error: the editor takes one file at most (see '{PROG} --help')\n")
         return 2
     path = argv[0] if argv else None
-    if path is not None and not os.path.exists(path):
-        sys.stderr.write(f"{PROG}: error: no such file: {path}\n")
-        return 2
+    if path is not None:
+        try:
+            check_regular_file(path, MedialEditError, what="an image or session file")
+        except MedialEditError as err:
+            sys.stderr.write(f"{PROG}: error: {_one_line(err)}\n")
+            return 2
     from medialedit.gui.app import run_editor
 
     return run_editor(path)
@@ -67,7 +79,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     try:
         parser = build_parser()
-        commands = set()
+        commands: set[str] = set()
         for action in parser._subparsers._group_actions if parser._subparsers else []:
             commands.update(getattr(action, "choices", {}) or {})
         if not argv or (argv[0] not in commands and not argv[0].startswith("-")):
@@ -76,7 +88,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         if not hasattr(args, "func"):
             parser.print_help()
             return 2
-        return int(args.func(args) or 0)
+        status = int(args.func(args) or 0)
+        sys.stdout.flush()
+        return status
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
     except MedialEditError as err:
         sys.stderr.write(f"{PROG}: error: {_one_line(err)}\n")
         return 2
@@ -90,6 +107,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         sys.stderr.write(f"{PROG}: internal error: {type(err).__name__}: {_one_line(err)}\n")
         return 1
+
+
+def _silence_stdout() -> None:
+    """Point standard output at the null device, so that the interpreter's last flush cannot fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass  # not a real file (a test's capture): nothing will be flushed to a pipe
 
 
 def _one_line(err: BaseException) -> str:

@@ -1,29 +1,26 @@
 """``medialedit boundary IMAGE [--json OUT] [--svg OUT]``: the minimal-perimeter figure of an image.
 
 Prints the components, holes, vertex count, area, perimeter, dropped (and filled) pixels and the time taken.
-``--json`` writes ``{"image": {"width", "height"}, "figure": {"components", "holes", "area", "perimeter",
-"rings": [[[x, y], ...], ...], "dropped_pixels", "filled_pixels"}}`` with each outer ring followed by its
-holes, in image coordinates (x = column, y = row, pixel centres at integers). ``--svg`` draws the figure over
-the image.
+``--json`` writes the figure document of :mod:`medialedit.core.output.jsondoc` (``"image"`` and ``"figure"``
+with its rings, in image coordinates: x = column, y = row, pixel centres at integers); ``--svg`` draws the
+figure over the image (:func:`medialedit.core.output.export.export_figure_svg`). ``-`` as OUT is standard
+output (the summary then goes to stderr).
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
-import sys
 
 from medialedit.cli.common import (
-    DROPPED_ADVICE,
-    FILLED_NOTE,
     Timer,
     add_mask_options,
     load_figure,
-    write_json,
+    object_notes,
+    outputs,
+    pixel_notes,
+    summary_stream,
 )
-from medialedit.core.output.jsondoc import figure_json
-from medialedit.core.output.svg import SvgDocument
-from medialedit.core.shape.figure import figure_rings
+from medialedit.core.output import export_figure_json, export_figure_svg, figure_document
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -35,36 +32,29 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("image", metavar="IMAGE", help="PNG, JPEG, BMP, TIFF or GIF file")
     p.add_argument("--json", metavar="OUT", help="write the figure as JSON to OUT ('-' for stdout)")
-    p.add_argument("--svg", metavar="OUT", help="write an SVG picture of the figure over the image to OUT")
+    p.add_argument("--svg", metavar="OUT", help="write an SVG picture of the figure over the image ('-' for stdout)")
     add_mask_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``medialedit boundary``; returns the exit status."""
     timer = Timer()
-    source, _mask, boundary = load_figure(args, timer=timer)
-    figure = boundary.figure
-    rings = figure_rings(figure)
-    if args.json or args.svg:
-        timer_stage = timer.stage("write")
-    else:
-        timer_stage = contextlib.nullcontext()
-    with timer_stage:
-        if args.json:
-            write_json(
-                args.json,
-                {
-                    "image": {"width": source.width, "height": source.height},
-                    "figure": figure_json(
-                        figure, dropped_pixels=boundary.dropped_pixels, filled_pixels=boundary.filled_pixels
-                    ),
-                },
-            )
-        if args.svg:
-            doc = SvgDocument(source.width, source.height, background="white")
-            doc.add_raster(source.rgba, opacity=0.5)
-            doc.add_rings(rings, fill="#4a90d9", fill_opacity=0.35, stroke="#c0392b", stroke_width=0.4)
-            doc.write(args.svg)
+    named = {"--json": args.json, "--svg": args.svg}
+    with outputs(named, inputs=[args.image]):
+        source, _mask, boundary = load_figure(args, timer=timer)
+        figure = boundary.figure
+        size = (source.width, source.height)
+        with timer.stage("write"):
+            if args.json:
+                doc = figure_document(
+                    size, figure, dropped_pixels=boundary.dropped_pixels, filled_pixels=boundary.filled_pixels
+                )
+                export_figure_json(args.json, doc)
+            if args.svg:
+                export_figure_svg(args.svg, size, figure, picture=source.rgba)
+    if not (args.json or args.svg):
+        timer.stages.pop("write", None)
     lines = [
         f"image: {source.width} x {source.height} ({source.mode})",
         f"components: {boundary.components}",
@@ -72,13 +62,9 @@ def run(args: argparse.Namespace) -> int:
         f"vertices: {boundary.vertex_count}",
         f"area: {figure.area:.1f} px^2",
         f"perimeter: {figure.length:.2f} px",
-        f"dropped pixels: {boundary.dropped_pixels}"
-        + (f" ({DROPPED_ADVICE})" if boundary.dropped_pixels else ""),
+        *pixel_notes(boundary.dropped_pixels, boundary.filled_pixels, always=True),
+        *object_notes(getattr(args, "objects", None)),
+        timer.line(),
     ]
-    if boundary.filled_pixels:
-        lines.append(f"filled pixels: {boundary.filled_pixels} ({FILLED_NOTE})")
-    lines.append(timer.line())
-    # With the JSON on stdout, the summary goes to stderr so that the JSON can be piped.
-    out = sys.stderr if args.json == "-" else sys.stdout
-    out.write("\n".join(lines) + "\n")
+    summary_stream(named).write("\n".join(lines) + "\n")
     return 0

@@ -12,8 +12,8 @@ from PIL import Image
 from skimage import data
 
 from medialedit.cli import main
-from medialedit.core.edit.document import EditDocument, Rotation
-from medialedit.core.output.render import render
+from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.output import render
 
 
 @pytest.fixture(scope="module")

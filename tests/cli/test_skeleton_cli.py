@@ -72,10 +72,11 @@ def test_summary_json_and_svg(tmp_path, capsys):
 def test_without_prune_and_json_to_stdout(tmp_path, capsys):
     image, _ = _letter(tmp_path, "O")
     assert main(["skeleton", image, "--json", "-"]) == 0
-    out = capsys.readouterr().out
-    data = json.loads(out.split("\n", 1)[0])
+    captured = capsys.readouterr()
+    out = captured.out
+    data = json.loads(out)  # stdout holds the JSON alone; the summary went to stderr
     assert "pruned" not in data and "skeleton" in data
-    assert "cycles: 1" in out
+    assert "cycles: 1" in captured.err
 
 
 @pytest.mark.parametrize("bad", ["-1", "nan", "x"])
