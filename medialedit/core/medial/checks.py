@@ -2,29 +2,46 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, NoReturn
+
 import numpy as np
 import shapely
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components
 
 from medialedit.core.errors import SkeletonError
-from medialedit.core.medial.voronoi import _point_segment_distance
+from medialedit.core.shape import point_segment_distance, project_on_segments
+
+if TYPE_CHECKING:
+    from medialedit.core.medial.skeleton import Skeleton
 
 #: Relative tolerance of radii against the distances to their sites (and of equidistance).
 RADIUS_RTOL = 1e-6
 
 
-def _fail(message: str) -> None:
+def _fail(message: str) -> NoReturn:
     raise SkeletonError(f"skeleton check failed: {message}")
 
 
-def check_skeleton(sk) -> None:
+def check_skeleton(sk: Skeleton) -> None:
     """Raise SkeletonError unless the skeleton's arrays are consistent and its geometry is right.
 
     Checks: array shapes and offsets; each edge runs from its node u to its node v; degrees; every sample's
     radius equals its distance to both sites of its piece and to the whole boundary (relative ``RADIUS_RTOL``,
-    absolute 1e-6 px);
-    every sample lies in the figure; nodes of degree >= 3 touch >= 3 sites; independent cycles = holes in
-    each component.
+    absolute 1e-6 px); piece sites are (left, right) of the piece's direction; every sample lies in the figure;
+    nodes of degree >= 3 touch >= 3 sites, all at the same distance; independent cycles = holes in each
+    component, and one component per part of the figure.
     """
+    _check_arrays(sk)
+    _check_radii(sk)
+    _check_sides(sk)
+    _check_inside(sk)
+    _check_branch_nodes(sk)
+    _check_cycles(sk)
+
+
+def _check_arrays(sk: Skeleton) -> None:
+    """Shapes, offsets and orders of the arrays; edges run from their node u to their node v; degrees."""
     N, E, P = len(sk.nodes), len(sk.edge_nodes), len(sk.points)
     Q = len(sk.piece_edge)
     if sk.edge_offsets.shape != (E + 1,) or sk.piece_offsets.shape != (Q + 1,):
@@ -44,31 +61,22 @@ def check_skeleton(sk) -> None:
         _fail("an edge does not run from its node u to its node v")
     if np.any(np.bincount(sk.edge_nodes.ravel(), minlength=N) != sk.node_degree):
         _fail("node degrees do not match the edges")
-    # radii against both sites of each sample's piece (a joint between pieces is checked with both)
-    sample_piece = np.repeat(np.arange(Q), np.diff(sk.piece_offsets))
+
+
+def _check_radii(sk: Skeleton) -> None:
+    """Every sample's radius against both sites of its piece (a joint between pieces is checked with both),
+    and against the whole boundary: no site is nearer than the generating ones."""
+    sample_piece = np.repeat(np.arange(len(sk.piece_edge)), np.diff(sk.piece_offsets))
     xy = sk.points[:, :2]
     r = sk.points[:, 2]
     tol = RADIUS_RTOL * np.maximum(r, 1.0)
     for k in (0, 1):
-        d = _point_segment_distance(xy, sk.sites[sk.piece_sites[sample_piece, k]])
+        s = sk.sites[sk.piece_sites[sample_piece, k]]
+        d = point_segment_distance(xy, s[:, 0:2], s[:, 2:4])
         bad = np.abs(d - r) > tol
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             _fail(f"radius {r[i]:.9g} at ({xy[i, 0]:.3f}, {xy[i, 1]:.3f}) but distance to a site {d[i]:.9g}")
-    # piece sites are (left, right) of the direction from u to v: test at the middle of each piece's first chord
-    first_chord = sk.piece_offsets[:-1]
-    p0, p1 = xy[first_chord], xy[first_chord + 1]
-    mid, d = 0.5 * (p0 + p1), p1 - p0
-    for k, sign in ((0, 1.0), (1, -1.0)):
-        s = sk.sites[sk.piece_sites[:, k]]
-        ab = s[:, 2:4] - s[:, 0:2]
-        ll = (ab * ab).sum(axis=1)
-        t = np.clip(((mid - s[:, 0:2]) * ab).sum(axis=1) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
-        foot = s[:, 0:2] + t[:, None] * ab
-        side = d[:, 0] * (foot[:, 1] - mid[:, 1]) - d[:, 1] * (foot[:, 0] - mid[:, 0])
-        if np.any(sign * side < -1e-9 * np.maximum(1.0, np.abs(mid).max())):
-            _fail("a piece's sites are not (left, right) of its direction")
-    # globally: no site is nearer than the generating ones (the radius is the distance to the boundary)
     a, b = sk.sites[~sk.site_is_point, 0:2], sk.sites[~sk.site_is_point, 2:4]
     tree = shapely.STRtree(shapely.linestrings(np.stack([a, b], axis=1)))
     _, nearest = tree.query_nearest(shapely.points(xy), return_distance=True, all_matches=False)
@@ -76,21 +84,50 @@ def check_skeleton(sk) -> None:
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         _fail(f"radius {r[i]:.9g} at ({xy[i, 0]:.3f}, {xy[i, 1]:.3f}) but the boundary is {nearest[i]:.9g} away")
-    fig = sk.figure
-    inside = shapely.intersects_xy(fig, xy[:, 0], xy[:, 1])
+
+
+def _check_sides(sk: Skeleton) -> None:
+    """Piece sites are (left, right) of the direction from u to v: tested at the middle of each piece's first
+    chord."""
+    xy = sk.points[:, :2]
+    first_chord = sk.piece_offsets[:-1]
+    p0, p1 = xy[first_chord], xy[first_chord + 1]
+    mid, d = 0.5 * (p0 + p1), p1 - p0
+    for k, sign in ((0, 1.0), (1, -1.0)):
+        s = sk.sites[sk.piece_sites[:, k]]
+        foot, _ = project_on_segments(mid, s[:, 0:2], s[:, 2:4])
+        side = d[:, 0] * (foot[:, 1] - mid[:, 1]) - d[:, 1] * (foot[:, 0] - mid[:, 0])
+        if np.any(sign * side < -1e-9 * np.maximum(1.0, np.abs(mid).max())):
+            _fail("a piece's sites are not (left, right) of its direction")
+
+
+def _check_inside(sk: Skeleton) -> None:
+    """Every sample lies in the figure (or within 1e-6 px of it)."""
+    xy = sk.points[:, :2]
+    inside = shapely.intersects_xy(sk.figure, xy[:, 0], xy[:, 1])
     if not inside.all():
-        d = shapely.distance(fig, shapely.points(xy[~inside]))
+        d = shapely.distance(sk.figure, shapely.points(xy[~inside]))
         if np.any(d > 1e-6):
             _fail("a skeleton point lies outside the figure")
+
+
+def _check_branch_nodes(sk: Skeleton) -> None:
+    """Nodes of degree >= 3 touch >= 3 sites, all at the same distance."""
     for node in np.flatnonzero(sk.node_degree >= 3).tolist():
         sites = sk.node_sites(node)
         if len(sites) < 3:
             _fail(f"node {node} of degree {sk.node_degree[node]} touches only {len(sites)} sites")
-        d = _point_segment_distance(np.repeat(sk.nodes[node][None], len(sites), 0), sk.sites[list(sites)])
+        s = sk.sites[list(sites)]
+        d = point_segment_distance(sk.nodes[node], s[:, 0:2], s[:, 2:4])
         if np.ptp(d) > RADIUS_RTOL * max(1.0, d.max()):
             _fail(f"node {node} is not equidistant from its sites")
+
+
+def _check_cycles(sk: Skeleton) -> None:
+    """One component per part of the figure, and as many independent cycles in each as its part has holes."""
     comps = sk.components()
-    parts = list(shapely.get_parts(fig))
+    parts = list(shapely.get_parts(sk.figure))
+    u = sk.edge_nodes[:, 0]
     edges_per = np.bincount(comps[u], minlength=comps.max() + 1)
     nodes_per = np.bincount(comps, minlength=comps.max() + 1)
     # the component's widest circle centre picks its part of the figure (one tree query for all components)
@@ -102,7 +139,7 @@ def check_skeleton(sk) -> None:
     c_idx, p_idx = tree.query(shapely.points(sk.nodes[best]), predicate="intersects")
     part_of = np.full(n_comp, -1)
     part_of[c_idx[::-1]] = p_idx[::-1]  # the first part hit, as the loop over parts did
-    loops = {}
+    loops: dict[int, int] = {}
     for c in range(n_comp):
         if part_of[c] < 0:
             _fail(f"component {c} lies in no part of the figure")
@@ -124,8 +161,5 @@ def _loops(part) -> int:
         return 0
     i, j = shapely.STRtree(rings).query(rings, predicate="intersects")
     n = len(rings)
-    from scipy.sparse import coo_matrix
-    from scipy.sparse.csgraph import connected_components
-
     groups = connected_components(coo_matrix((np.ones(len(i)), (i, j)), shape=(n, n)), directed=False)[0]
     return int(groups) - 1

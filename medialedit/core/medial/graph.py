@@ -45,61 +45,74 @@ def chains(n_vertices: int, pieces: np.ndarray) -> Chains:
     a = pieces[:, 0]
     b = pieces[:, 1]
     deg = np.bincount(a, minlength=n_vertices) + np.bincount(b, minlength=n_vertices)
-    start, items = incidence(n_vertices, a, b)
-    is_node = (deg != 2).tolist()
-    al, bl, sl, il = a.tolist(), b.tolist(), start.tolist(), items.tolist()
-    used = [False] * len(al)
-    node_of = {}
-    edge_nodes: list[tuple[int, int]] = []
-    order: list[int] = []
-    flips: list[bool] = []
-    offsets = [0]
+    walker = _ChainWalker(n_vertices, a, b, deg)
+    for u in np.flatnonzero(deg != 2).tolist():
+        if deg[u] == 0:
+            continue
+        walker.node(u)
+        for i in range(walker.start[u], walker.start[u + 1]):
+            p = walker.items[i]
+            if not walker.used[p]:
+                walker.follow(u, p)
+    for p in range(len(walker.a)):
+        if not walker.used[p]:  # a loop of degree-2 vertices only
+            u = walker.a[p]
+            walker.is_node[u] = True
+            walker.node(u)
+            walker.follow(u, p)
+    return walker.result()
 
-    def node(w: int) -> int:
-        k = node_of.get(w)
+
+class _ChainWalker:
+    """The state of :func:`chains`: plain Python lists, for speed, and the chains found so far."""
+
+    def __init__(self, n_vertices: int, a: np.ndarray, b: np.ndarray, deg: np.ndarray) -> None:
+        start, items = incidence(n_vertices, a, b)
+        self.is_node = (deg != 2).tolist()
+        self.a, self.b, self.start, self.items = a.tolist(), b.tolist(), start.tolist(), items.tolist()
+        self.used = [False] * len(self.a)
+        self.node_of: dict[int, int] = {}
+        self.edge_nodes: list[tuple[int, int]] = []
+        self.order: list[int] = []
+        self.flips: list[bool] = []
+        self.offsets = [0]
+
+    def node(self, w: int) -> int:
+        """The node number of vertex w (a new one the first time)."""
+        k = self.node_of.get(w)
         if k is None:
-            k = node_of[w] = len(node_of)
+            k = self.node_of[w] = len(self.node_of)
         return k
 
-    def follow(u: int, p: int) -> None:
+    def follow(self, u: int, p: int) -> None:
+        """Record the chain that leaves node vertex u through piece p, up to the next node vertex."""
+        al, bl, sl, il = self.a, self.b, self.start, self.items
         cur = u
         while True:
-            used[p] = True
+            self.used[p] = True
             if al[p] == cur:
                 nxt, flip = bl[p], False
             else:
                 nxt, flip = al[p], True
-            order.append(p)
-            flips.append(flip)
-            if is_node[nxt]:
+            self.order.append(p)
+            self.flips.append(flip)
+            if self.is_node[nxt]:
                 break
             i0 = sl[nxt]
             p = il[i0] if il[i0] != p else il[i0 + 1]
             cur = nxt
-        edge_nodes.append((node(u), node(nxt)))
-        offsets.append(len(order))
+        self.edge_nodes.append((self.node(u), self.node(nxt)))
+        self.offsets.append(len(self.order))
 
-    for u in np.flatnonzero(deg != 2).tolist():
-        if deg[u] == 0:
-            continue
-        node(u)
-        for i in range(sl[u], sl[u + 1]):
-            p = il[i]
-            if not used[p]:
-                follow(u, p)
-    for p in range(len(al)):
-        if not used[p]:  # a loop of degree-2 vertices only
-            u = al[p]
-            is_node[u] = True
-            node(u)
-            follow(u, p)
-    node_vertex = np.empty(len(node_of), dtype=np.int64)
-    for w, k in node_of.items():
-        node_vertex[k] = w
-    return Chains(
-        node_vertex=node_vertex,
-        edge_nodes=np.array(edge_nodes, dtype=np.int64).reshape(-1, 2),
-        piece_order=np.array(order, dtype=np.int64),
-        piece_flip=np.array(flips, dtype=bool),
-        edge_piece_offsets=np.array(offsets, dtype=np.int64),
-    )
+    def result(self) -> Chains:
+        """The chains as arrays."""
+        node_vertex = np.empty(len(self.node_of), dtype=np.int64)
+        for w, k in self.node_of.items():
+            node_vertex[k] = w
+        return Chains(
+            node_vertex=node_vertex,
+            edge_nodes=np.array(self.edge_nodes, dtype=np.int64).reshape(-1, 2),
+            piece_order=np.array(self.order, dtype=np.int64),
+            piece_flip=np.array(self.flips, dtype=bool),
+            edge_piece_offsets=np.array(self.offsets, dtype=np.int64),
+        )

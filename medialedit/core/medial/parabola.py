@@ -13,6 +13,9 @@ import numpy as np
 
 from medialedit.core.medial.voronoi import parabola_frame
 
+#: Largest distance (px) between a parabolic arc of the skeleton and the chords of its samples.
+CHORD_TOLERANCE = 0.05
+
 
 def local_x(p: np.ndarray, origin: np.ndarray, d: np.ndarray) -> np.ndarray:
     """Local x of points p (k, 2) in frames (origin, d) (k rows each)."""

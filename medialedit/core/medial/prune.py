@@ -41,51 +41,63 @@ def prune(skeleton, eps: float = 1.5) -> np.ndarray:
         the module docstring) are removed, one after another. ``eps <= 0`` keeps everything.
     """
     E = skeleton.n_edges
-    keep = np.ones(E, dtype=bool)
     if eps <= 0 or E == 0:
-        return keep
-    en = skeleton.edge_nodes
-    deg = np.bincount(en.ravel(), minlength=skeleton.n_nodes).astype(np.int64)
-    nodes, radius = skeleton.nodes, skeleton.node_radius
+        return np.ones(E, dtype=bool)
+    pruner = _Pruner(skeleton, eps)
+    for leaf in np.flatnonzero(pruner.deg == 1).tolist():
+        pruner.push_leaf(leaf)
+    while pruner.heap:
+        _, _, e, leaf = heapq.heappop(pruner.heap)
+        pruner.remove(e, leaf)
+    return pruner.keep
 
-    gone: dict[int, np.ndarray] = {}  # node -> sample numbers of the circles removed behind it
 
-    def removed_with(e: int, leaf: int) -> np.ndarray:
-        own = np.arange(skeleton.edge_offsets[e], skeleton.edge_offsets[e + 1])
-        behind = gone.get(leaf)
+class _Pruner:
+    """The state of :func:`prune`: edges kept, degrees left, the circles removed behind each node, the queue."""
+
+    def __init__(self, skeleton, eps: float) -> None:
+        self.skeleton = skeleton
+        self.eps = eps
+        self.en = skeleton.edge_nodes
+        self.keep = np.ones(skeleton.n_edges, dtype=bool)
+        self.deg = np.bincount(self.en.ravel(), minlength=skeleton.n_nodes).astype(np.int64)
+        self.gone: dict[int, np.ndarray] = {}  # node -> sample numbers of the circles removed behind it
+        self.heap: list[tuple[float, float, int, int]] = []
+
+    def _inner(self, e: int, leaf: int) -> int:
+        return int(self.en[e, 1] if self.en[e, 0] == leaf else self.en[e, 0])
+
+    def removed_with(self, e: int, leaf: int) -> np.ndarray:
+        """Sample numbers of the circles that removing end edge e at ``leaf`` takes away."""
+        own = np.arange(self.skeleton.edge_offsets[e], self.skeleton.edge_offsets[e + 1])
+        behind = self.gone.get(leaf)
         return own if behind is None else np.concatenate([own, behind])
 
-    def cost(e: int, leaf: int) -> float:
-        inner = int(en[e, 1] if en[e, 0] == leaf else en[e, 0])
-        return _protrusion(skeleton.points[removed_with(e, leaf)], nodes[inner], float(radius[inner]))
-
-    heap: list[tuple[float, float, int, int]] = []
-
-    def push_leaf(leaf: int) -> None:
-        alive = [e for e in skeleton.edges_at(leaf).tolist() if keep[e]]
+    def push_leaf(self, leaf: int) -> None:
+        """Queue the end edge at ``leaf`` (if it has exactly one edge left, not a loop) when it is cheap enough."""
+        alive = [e for e in self.skeleton.edges_at(leaf).tolist() if self.keep[e]]
         if len(alive) != 1:
             return
         e = alive[0]
-        if en[e, 0] != en[e, 1]:
-            c = cost(e, leaf)
-            if c < eps:
-                heapq.heappush(heap, (float(radius[leaf]), c, e, leaf))
+        if self.en[e, 0] != self.en[e, 1]:
+            inner = self._inner(e, leaf)
+            sk = self.skeleton
+            c = _protrusion(sk.points[self.removed_with(e, leaf)], sk.nodes[inner], float(sk.node_radius[inner]))
+            if c < self.eps:
+                heapq.heappush(self.heap, (float(sk.node_radius[leaf]), c, e, leaf))
 
-    for leaf in np.flatnonzero(deg == 1).tolist():
-        push_leaf(leaf)
-    while heap:
-        _, c, e, leaf = heapq.heappop(heap)
-        if not keep[e] or deg[leaf] != 1:
-            continue
-        inner = int(en[e, 1] if en[e, 0] == leaf else en[e, 0])
-        if deg[inner] < 2:  # the component's last edge
-            continue
-        keep[e] = False
-        deg[leaf] -= 1
-        deg[inner] -= 1
-        taken = removed_with(e, leaf)
-        gone[inner] = taken if inner not in gone else np.concatenate([gone[inner], taken])
-        gone.pop(leaf, None)
-        if deg[inner] == 1:
-            push_leaf(inner)
-    return keep
+    def remove(self, e: int, leaf: int) -> None:
+        """Remove end edge e at ``leaf`` unless it is gone already or is its component's last edge."""
+        if not self.keep[e] or self.deg[leaf] != 1:
+            return
+        inner = self._inner(e, leaf)
+        if self.deg[inner] < 2:  # the component's last edge
+            return
+        self.keep[e] = False
+        self.deg[leaf] -= 1
+        self.deg[inner] -= 1
+        taken = self.removed_with(e, leaf)
+        self.gone[inner] = taken if inner not in self.gone else np.concatenate([self.gone[inner], taken])
+        self.gone.pop(leaf, None)
+        if self.deg[inner] == 1:
+            self.push_leaf(inner)

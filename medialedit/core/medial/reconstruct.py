@@ -19,7 +19,7 @@ import shapely
 from skimage.draw import polygon as draw_polygon
 
 from medialedit.core.medial.parabola import sample_arcs
-from medialedit.core.shape.figure import normalize_figure
+from medialedit.core.shape import normalize_figure
 
 #: Largest gap between a circle and its polygon (px).
 CHORD_ERROR = 0.02

@@ -16,6 +16,7 @@ import shapely
 import shapely.affinity
 
 from medialedit.core.errors import FigureError, SkeletonError
+from medialedit.core.shape import clean_ring
 
 SCALE_BITS = 10
 SCALE = float(2**SCALE_BITS)
@@ -73,27 +74,6 @@ def _polygons(figure) -> list[shapely.Polygon]:
     raise FigureError(f"a figure must be a polygon, not a {figure.geom_type}")
 
 
-def _clean_ring(xy: np.ndarray) -> np.ndarray:
-    """Drop the closing point, repeated and collinear vertices of an integer ring (exact int64 tests)."""
-    xy = xy[:-1] if len(xy) > 1 and np.array_equal(xy[0], xy[-1]) else xy
-    for _ in range(len(xy) + 1):
-        if len(xy) < 3:
-            return xy[:0]
-        prev = np.roll(xy, 1, axis=0)
-        nxt = np.roll(xy, -1, axis=0)
-        same = np.all(xy == prev, axis=1)
-        u = xy - prev
-        w = nxt - xy
-        cross = u[:, 0] * w[:, 1] - u[:, 1] * w[:, 0]
-        drop = same | (cross == 0)
-        if not drop.any():
-            return xy
-        if drop.all():
-            return xy[:0]
-        xy = xy[~drop]
-    return xy
-
-
 def _ring_area2(xy: np.ndarray) -> int:
     """Twice the signed area of an integer ring (exact, Python ints)."""
     x = xy[:, 0].astype(object)
@@ -110,7 +90,8 @@ def _from_integer_polygons(polys: list[shapely.Polygon], scale: float) -> Segmen
         rings = [np.asarray(poly.exterior.coords)] + [np.asarray(r.coords) for r in poly.interiors]
         out_rings = []
         for k, coords in enumerate(rings):
-            xy = _clean_ring(np.rint(coords[:, :2]).astype(np.int64))
+            xy = np.rint(coords[:-1, :2]).astype(np.int64)  # shapely rings repeat their first point at the end
+            xy = clean_ring(xy)
             if len(xy) < 3:
                 if k == 0:
                     break

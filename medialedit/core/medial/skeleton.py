@@ -1,10 +1,13 @@
 """The exact skeleton (medial axis) of a polygonal figure with its radial function, as an array-based graph.
 
-``build_skeleton(figure)`` takes the segment Voronoi diagram of the figure's sites (:mod:`medialedit.core.medial.voronoi`),
-keeps its primary edges inside the figure, merges the chains through degree-2 Voronoi vertices into graph edges
-and samples them: straight pieces by their two ends, parabolic pieces (a vertex against a side) from their focus
-and directrix so that no chord strays more than 0.05 px from the arc. Every sample carries its exact radius, the
-distance to its generating sites. Coordinates are pixels, x = column, y = row.
+``build_skeleton(figure)`` takes the segment Voronoi diagram of the figure's sites
+(:mod:`medialedit.core.medial.voronoi`), keeps its primary edges inside the figure, merges the chains through
+degree-2 Voronoi vertices into graph edges and samples them: straight pieces by their two ends, parabolic pieces
+(a vertex against a side) from their focus and directrix so that no chord strays more than 0.05 px from the arc
+(:data:`~medialedit.core.medial.parabola.CHORD_TOLERANCE`). The point-and-direction values live in
+:mod:`medialedit.core.medial.points`, the nearest-point search in :mod:`medialedit.core.medial.nearest`.
+Every sample carries its exact radius, the distance to its generating sites. Coordinates are pixels, x = column,
+y = row.
 
 Graph nodes: Voronoi vertices whose circle touches the boundary at three or more points, and the ends (radius 0,
 at the convex corners). A graph edge runs from node u to node v through its pieces (Voronoi edges), each piece
@@ -13,6 +16,7 @@ with its two generating sites, (left, right) as seen going from u to v in (x, y)
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -23,93 +27,16 @@ from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
 from medialedit.core.errors import SkeletonError
-from medialedit.core.medial.graph import chains, incidence
-from medialedit.core.medial.parabola import project_on_arc, sample_arcs
-from medialedit.core.medial.voronoi import _point_segment_distance, voronoi_diagram
+from medialedit.core.medial.checks import check_skeleton
+from medialedit.core.medial.graph import Chains, chains, incidence
+from medialedit.core.medial.nearest import ChordTree, chord_tree, nearest_point
+from medialedit.core.medial.parabola import sample_arcs
+from medialedit.core.medial.points import Side, SkeletonPoint, Walk
+from medialedit.core.medial.voronoi import voronoi_diagram
+from medialedit.core.shape import point_segment_distance, project_on_segments
 
-#: Largest distance (px) between a parabolic arc and the chords of its samples.
-CHORD_TOLERANCE = 0.05
 # The sampling aims a little below the promise, for the rounding of the last digits.
 _SAMPLE_TOLERANCE = 0.04
-# Spacing (px) of the helper points along chords in the nearest-point search tree.
-_TREE_SPACING = 2.0
-
-
-@dataclass(frozen=True, eq=False)
-class SkeletonPoint:
-    """A point of the skeleton: a node, or a point inside an edge.
-
-    ``x, y`` in pixels, ``r`` the radius of its maximal circle, ``node`` the node number when it is a node,
-    ``edge`` and ``piece`` when it lies inside an edge, ``distance`` from the query point, ``tangents`` (K, 2)
-    the points where its circle touches the boundary (feet of the perpendiculars onto ``sites``).
-    """
-
-    x: float
-    y: float
-    r: float
-    node: int | None
-    edge: int | None
-    piece: int | None
-    distance: float
-    tangents: np.ndarray
-    sites: tuple[int, ...]
-
-    @property
-    def xy(self) -> np.ndarray:
-        """The point as an array (x, y)."""
-        return np.array([self.x, self.y])
-
-    def _key(self) -> tuple:
-        return (self.node, self.edge, self.x, self.y)
-
-    def __eq__(self, other: object) -> bool:
-        """The same place of the skeleton: the same vertex, or the same point inside the same edge."""
-        return isinstance(other, SkeletonPoint) and self._key() == other._key()
-
-    def __hash__(self) -> int:
-        return hash(self._key())
-
-
-@dataclass(frozen=True, eq=False)
-class Side:
-    """A direction to leave a skeleton point: along ``edge`` towards node ``towards``.
-
-    ``sites`` are the two sites generating the piece at the point on that side, ordered (left, right) as seen
-    travelling in this direction in (x, y) numbers (on screen, with y down, left and right swap); ``tangents``
-    are the feet of the perpendiculars from the point onto them, in the same order. ``forward`` is True when
-    the direction follows the edge's samples (from u to v); it tells the two directions of a loop edge apart.
-    """
-
-    edge: int
-    towards: int
-    sites: tuple[int, int]
-    tangents: np.ndarray
-    forward: bool = True
-
-    def _key(self) -> tuple:
-        return (int(self.edge), int(self.towards), bool(self.forward))
-
-    def __eq__(self, other: object) -> bool:
-        """The same direction along the same edge (a loop edge has two)."""
-        return isinstance(other, Side) and self._key() == other._key()
-
-    def __hash__(self) -> int:
-        return hash(self._key())
-
-
-@dataclass(frozen=True, eq=False)
-class Walk:
-    """The depth-first walk of method.md step 3.3 (the fragment cut off at a point on one side).
-
-    ``edges``: whole edges of the fragment; ``partial_edge``: the edge the point lies inside, when it does (only
-    its part on the side's end belongs to the fragment); ``nodes``: the nodes reached (the point's own node is
-    not among them); ``returned``: the walk came back to the point (it lies on a loop around a hole).
-    """
-
-    edges: np.ndarray
-    partial_edge: int | None
-    nodes: np.ndarray
-    returned: bool
 
 
 @dataclass(frozen=True, eq=False)
@@ -210,11 +137,7 @@ class Skeleton:
     def feet(self, xy: np.ndarray, sites) -> np.ndarray:
         """(k, 2) feet of the perpendiculars from the point xy onto the given sites (a point site: itself)."""
         s = self.sites[np.asarray(sites, dtype=np.int64)]
-        a = s[:, 0:2]
-        ab = s[:, 2:4] - a
-        ll = (ab * ab).sum(axis=1)
-        t = np.where(ll > 0, ((xy - a) * ab).sum(axis=1) / np.where(ll > 0, ll, 1.0), 0.0)
-        return a + np.clip(t, 0.0, 1.0)[:, None] * ab
+        return project_on_segments(xy, s[:, 0:2], s[:, 2:4])[0]
 
     def _node_pieces(self, node: int) -> list[tuple[int, bool]]:
         """(piece, leaves forward) of the pieces at a node: an edge's first piece if it starts there, its last
@@ -249,92 +172,17 @@ class Skeleton:
         return cKDTree(self.nodes)
 
     @cached_property
-    def _chord_tree(self) -> tuple[cKDTree, np.ndarray, np.ndarray]:
-        """Helper points along every chord (at most ``_TREE_SPACING`` apart), their chord, the chords' starts."""
-        P = len(self.points)
-        edge_of_point = np.repeat(np.arange(self.n_edges), np.diff(self.edge_offsets))
-        i = np.arange(P - 1)
-        starts = i[edge_of_point[:-1] == edge_of_point[1:]]
-        a = self.points[starts, :2]
-        b = self.points[starts + 1, :2]
-        m = np.maximum(1, np.ceil(np.hypot(*(b - a).T) / _TREE_SPACING).astype(np.int64))
-        chord = np.repeat(np.arange(len(starts)), m + 1)
-        k = np.arange(len(chord)) - np.repeat(np.cumsum(m + 1) - (m + 1), m + 1)
-        t = (k / m[chord])[:, None]
-        xy = a[chord] * (1 - t) + b[chord] * t
-        return cKDTree(xy), chord, starts
+    def _chord_tree(self) -> ChordTree:
+        return chord_tree(self.points, self.edge_offsets)
 
     def nearest_point(self, x: float, y: float, *, snap: float = 0.0) -> SkeletonPoint:
         """The skeleton point nearest to (x, y) (pixels).
 
         A node when one lies within ``snap`` pixels of the query, otherwise the exact nearest point of the
         skeleton (on the true straight or parabolic piece), which is a node only when that is the nearest.
+        The search itself is :func:`medialedit.core.medial.nearest.nearest_point`.
         """
-        q = np.array([float(x), float(y)])
-        dn, kn = self._node_tree.query(q)
-        if snap > 0 and dn <= snap:
-            return self.node_point(int(kn), dn)
-        tree, chord, starts = self._chord_tree
-        if len(starts) == 0:
-            return self.node_point(int(kn), dn)
-        d0, _ = tree.query(q)
-        near = np.unique(chord[tree.query_ball_point(q, d0 + 0.5 * _TREE_SPACING + 1e-9)])
-        a = self.points[starts[near], :2]
-        b = self.points[starts[near] + 1, :2]
-        ab = b - a
-        ll = (ab * ab).sum(axis=1)
-        t = np.clip(((q - a) * ab).sum(axis=1) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
-        dc = np.hypot(*(a + t[:, None] * ab - q).T)
-        cand = near[dc <= dc.min() + 2 * CHORD_TOLERANCE + 1e-9]
-        pieces = np.unique(np.searchsorted(self.piece_offsets, starts[cand], side="right") - 1)
-        best = None
-        for p in pieces.tolist():
-            pt, tp = self._project_on_piece(p, q)
-            d = float(np.hypot(*(pt - q)))
-            if best is None or d < best[0]:
-                best = (d, p, pt, tp)
-        d, p, pt, tp = best
-        e = int(self.piece_edge[p])
-        offs = self._edge_pieces
-        if dn <= d:
-            return self.node_point(int(kn), dn)
-        if tp == 0.0 and p == offs[e]:
-            return self.node_point(int(self.edge_nodes[e, 0]), d)
-        if tp == 1.0 and p == offs[e + 1] - 1:
-            return self.node_point(int(self.edge_nodes[e, 1]), d)
-        sites = tuple(int(s) for s in self.piece_sites[p])
-        r = self._radius_at(p, pt)
-        return SkeletonPoint(
-            x=float(pt[0]), y=float(pt[1]), r=r, node=None, edge=e, piece=int(p), distance=d,
-            tangents=self.feet(pt, sites), sites=sites,
-        )
-
-    def _piece_ends(self, p: int) -> tuple[np.ndarray, np.ndarray]:
-        pts = self.piece_points(p)
-        return pts[0, :2], pts[-1, :2]
-
-    def _project_on_piece(self, p: int, q: np.ndarray) -> tuple[np.ndarray, float]:
-        """The point of piece p nearest to q and its parameter in [0, 1] (0 = the piece's start)."""
-        p0, p1 = self._piece_ends(p)
-        if self.piece_curved[p]:
-            focus, seg = self._focus_and_directrix(p)
-            return project_on_arc(q, p0, p1, focus, seg[0:2], seg[2:4])
-        ab = p1 - p0
-        ll = float(ab @ ab)
-        t = 0.0 if ll == 0 else float(np.clip((q - p0) @ ab / ll, 0.0, 1.0))
-        return (p0 if t == 0.0 else p1 if t == 1.0 else p0 + t * ab), t
-
-    def _focus_and_directrix(self, p: int) -> tuple[np.ndarray, np.ndarray]:
-        s0, s1 = self.piece_sites[p]
-        if self.site_is_point[s0]:
-            return self.sites[s0, 0:2], self.sites[s1]
-        return self.sites[s1, 0:2], self.sites[s0]
-
-    def _radius_at(self, p: int, xy: np.ndarray) -> float:
-        """Exact radius at a point of piece p: its distance to the generating sites (the point site if any)."""
-        s0, s1 = self.piece_sites[p]
-        s = s1 if self.site_is_point[s1] and not self.site_is_point[s0] else s0
-        return float(_point_segment_distance(xy[None], self.sites[s][None])[0])
+        return nearest_point(self, x, y, snap=snap)
 
     def sides(self, point: SkeletonPoint) -> list[Side]:
         """The directions one can leave ``point`` in: one per edge end at a node, two inside an edge."""
@@ -403,9 +251,8 @@ class Skeleton:
         )
 
     def check(self) -> None:
-        """Raise :class:`SkeletonError` when an invariant does not hold (see :func:`_checks.check_skeleton`)."""
-        from medialedit.core.medial.checks import check_skeleton
-
+        """Raise :class:`SkeletonError` when an invariant does not hold (see
+        :func:`~medialedit.core.medial.checks.check_skeleton`)."""
         check_skeleton(self)
 
 
@@ -422,8 +269,6 @@ def build_skeleton(figure) -> Skeleton:
     FigureError : an unusable figure (empty, NaN, coordinates too large).
     SkeletonError : input or diagram that fails the exact checks even after repair (never a wrong skeleton).
     """
-    import time
-
     t0 = time.perf_counter()
     dg = voronoi_diagram(figure)
     t1 = time.perf_counter()
@@ -434,16 +279,31 @@ def build_skeleton(figure) -> Skeleton:
     vertices, dpieces = _split_boundary_vertices(dg.vertices, dg.pieces, dg.piece_sites, sites)
     ch = chains(len(vertices), dpieces)
     order, flip = ch.piece_order, ch.piece_flip
-    Q = len(order)
     ends = dpieces[order]
     ends = np.where(flip[:, None], ends[:, ::-1], ends)
     psites = dg.piece_sites[order]
     psites = np.where(flip[:, None], psites[:, ::-1], psites)  # (left, right) as seen from u to v
     curved = dg.curved[order]
-    p0 = vertices[ends[:, 0]]
-    p1 = vertices[ends[:, 1]]
+    xy, r, first = _sample_pieces(vertices[ends[:, 0]], vertices[ends[:, 1]], psites, curved, sites, site_is_point, sc)
+    arrays = _graph_arrays(ch, vertices / sc, xy / sc, r / sc, first)
+    t2 = time.perf_counter()
+    arrays.update(sites=sites / sc, site_is_point=site_is_point, piece_sites=psites, piece_curved=curved)
+    for a in arrays.values():
+        a.setflags(write=False)
+    if len(arrays["nodes"]) == 0 or len(arrays["edge_nodes"]) == 0:
+        raise SkeletonError("the figure has no skeleton")
+    return Skeleton(
+        figure=inp.figure, scale=sc, timings={"voronoi": t1 - t0, "graph": t2 - t1}, **arrays
+    )
 
-    # samples of every piece, piece after piece: straight ones by their ends, arcs from focus and directrix
+
+def _sample_pieces(
+    p0: np.ndarray, p1: np.ndarray, psites: np.ndarray, curved: np.ndarray, sites: np.ndarray,
+    site_is_point: np.ndarray, sc: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Samples of every piece, piece after piece, and their exact radii (scaled units): straight pieces by their
+    ends, arcs from focus and directrix. Returns (xy, r, first): first[q] is piece q's first sample."""
+    Q = len(p0)
     counts = np.full(Q, 2, dtype=np.int64)
     c = np.flatnonzero(curved)
     lp = site_is_point[psites[c, 0]]
@@ -462,10 +322,17 @@ def build_skeleton(figure) -> Skeleton:
         xy[np.repeat(first[c], ccounts) + k] = cxy
     radius_site = psites[:, 0].copy()
     radius_site[c] = focus_site
-    sample_piece = np.repeat(np.arange(Q), counts)
-    r = _point_segment_distance(xy, sites[radius_site[sample_piece]])
+    s = sites[radius_site[np.repeat(np.arange(Q), counts)]]
+    return xy, point_segment_distance(xy, s[:, 0:2], s[:, 2:4]), first
 
-    # drop each non-first piece's start: it is the previous piece's end
+
+def _graph_arrays(ch: Chains, vertices: np.ndarray, xy: np.ndarray, r: np.ndarray, first: np.ndarray) -> dict:
+    """The skeleton's node, edge, sample and piece arrays (pixels) from the chains and the pieces' samples.
+
+    Each non-first piece's start is dropped (it is the previous piece's end), and every node gets one radius,
+    the same in every edge that ends there.
+    """
+    Q = len(first)
     E = len(ch.edge_nodes)
     piece_edge = np.repeat(np.arange(E), np.diff(ch.edge_piece_offsets))
     is_first = np.zeros(Q, dtype=bool)
@@ -474,33 +341,20 @@ def build_skeleton(figure) -> Skeleton:
     keep[first[~is_first]] = False
     new_index = np.cumsum(keep) - 1
     piece_offsets = np.append(new_index[first], int(keep.sum()))
-    points = np.column_stack([xy[keep], r[keep]]) / sc
+    points = np.column_stack([xy[keep], r[keep]])
     edge_offsets = np.append(piece_offsets[ch.edge_piece_offsets[:-1]], len(points))
-
     edge_nodes = ch.edge_nodes.copy()
     N = len(ch.node_vertex)
-    nodes = vertices[ch.node_vertex] / sc
     node_radius = np.zeros(N)
     node_radius[edge_nodes[:, 0]] = points[edge_offsets[:-1], 2]
     node_radius[edge_nodes[:, 1]] = points[edge_offsets[1:] - 1, 2]
-    # one radius per node, the same in every edge that ends there
     points[edge_offsets[:-1], 2] = node_radius[edge_nodes[:, 0]]
     points[edge_offsets[1:] - 1, 2] = node_radius[edge_nodes[:, 1]]
-    node_degree = np.bincount(edge_nodes.ravel(), minlength=N)
-    t2 = time.perf_counter()
-    arrays = dict(
-        nodes=nodes, node_radius=node_radius, node_degree=node_degree, edge_nodes=edge_nodes,
-        edge_offsets=edge_offsets, points=points, sites=sites / sc, site_is_point=site_is_point,
-        piece_edge=piece_edge, piece_sites=psites, piece_offsets=piece_offsets, piece_curved=curved,
+    return dict(
+        nodes=vertices[ch.node_vertex], node_radius=node_radius,
+        node_degree=np.bincount(edge_nodes.ravel(), minlength=N), edge_nodes=edge_nodes,
+        edge_offsets=edge_offsets, points=points, piece_edge=piece_edge, piece_offsets=piece_offsets,
     )
-    for a in arrays.values():
-        a.setflags(write=False)
-    if N == 0 or E == 0:
-        raise SkeletonError("the figure has no skeleton")
-    return Skeleton(
-        figure=inp.figure, scale=sc, timings={"voronoi": t1 - t0, "graph": t2 - t1}, **arrays
-    )
-
 
 
 def _split_boundary_vertices(vertices: np.ndarray, pieces: np.ndarray, piece_sites: np.ndarray, sites: np.ndarray):
@@ -513,7 +367,8 @@ def _split_boundary_vertices(vertices: np.ndarray, pieces: np.ndarray, piece_sit
     inc_piece = np.concatenate([np.arange(Q), np.arange(Q)])
     inc_end = np.concatenate([np.zeros(Q, dtype=np.int64), np.ones(Q, dtype=np.int64)])
     inc_vertex = pieces[inc_piece, inc_end]
-    r = _point_segment_distance(vertices[inc_vertex], sites[piece_sites[inc_piece, 0]])
+    s = sites[piece_sites[inc_piece, 0]]
+    r = point_segment_distance(vertices[inc_vertex], s[:, 0:2], s[:, 2:4])
     sel = np.flatnonzero(r == 0)
     if not len(sel):
         return vertices, pieces

@@ -43,6 +43,7 @@ import shapely.affinity
 
 from medialedit.core.errors import SkeletonError
 from medialedit.core.medial.segments import SegmentInput, prepare_input
+from medialedit.core.shape import point_segment_distance
 
 # Boost's source categories of cells (pyvoronoi's numbering).
 _START_POINT = 1
@@ -139,18 +140,6 @@ def parabola_frame(focus: np.ndarray, s0: np.ndarray, s1: np.ndarray):
     return origin, d, n, h
 
 
-def _point_segment_distance(p: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """Distances from points p (k, 2) to sites s (k, 4) (clamped projection; point sites work too)."""
-    a = s[:, 0:2]
-    ab = s[:, 2:4] - a
-    ap = p - a
-    ll = ab[:, 0] ** 2 + ab[:, 1] ** 2
-    t = np.where(ll > 0, (ap[:, 0] * ab[:, 0] + ap[:, 1] * ab[:, 1]) / np.where(ll > 0, ll, 1.0), 0.0)
-    t = np.clip(t, 0.0, 1.0)
-    foot = a + t[:, None] * ab
-    return np.hypot(p[:, 0] - foot[:, 0], p[:, 1] - foot[:, 1])
-
-
 def voronoi_diagram(figure) -> Diagram:
     """The checked, kept part of the segment Voronoi diagram of a figure (scaled coordinates).
 
@@ -168,47 +157,71 @@ def diagram_of(inp: SegmentInput) -> Diagram:
     n = inp.n
     a, b = inp.segments()
     vxy, edges, flags, cells = run_boost(a, b)
-    # cell -> our site number
-    csite = cells[:, 0]
-    cat = cells[:, 1]
-    site_of_cell = np.where(
-        cells[:, 2] == 0,
-        csite,
-        np.where(cat == _START_POINT, n + csite, n + inp.next[np.clip(csite, 0, n - 1)]),
-    )
     # one half-edge per pair: Boost stores twins next to each other
     h = np.arange(0, len(edges), 2)
     if len(edges) % 2 or np.any(edges[h, 3] != h + 1):
         raise SkeletonError("the Voronoi diagram is malformed (twin half-edges are not paired)")
-    primary = flags[h, 0]
-    h = h[primary]
+    h = h[flags[h, 0]]  # the primary edges
+    site_of_cell = _site_of_cell(cells, inp)
     start, end = edges[h, 0], edges[h, 1]
     left = site_of_cell[edges[h, 2]]
     right = site_of_cell[edges[h + 1, 2]]
     curved = ~flags[h, 1]
     finite = (start >= 0) & (end >= 0)
     sites = inp.sites()
-    is_point = np.arange(2 * n) >= n
     fig_scaled = (
         shapely.affinity.scale(inp.figure, inp.scale, inp.scale, origin=(0, 0)) if inp.scale != 1.0 else inp.figure
     )
     shapely.prepare(fig_scaled)
     tol = 1e-9 * max(1.0, float(np.abs(a).max()))
-
-    # an infinite primary edge must not start inside the figure
-    inf_v = np.where(start >= 0, start, end)[~finite]
-    inf_v = inf_v[inf_v >= 0]
-    if len(inf_v):
-        pts = vxy[inf_v]
-        inside = shapely.contains_xy(fig_scaled, pts[:, 0], pts[:, 1])
-        if inside.any():
-            deep = shapely.distance(fig_scaled.boundary, shapely.points(pts[inside])) > 1e3 * tol
-            if deep.any():
-                raise SkeletonError("the Voronoi diagram is broken: an infinite edge reaches into the figure")
-
+    _check_infinite(vxy, start[~finite], end[~finite], fig_scaled, tol)
     start, end, left, right, curved = start[finite], end[finite], left[finite], right[finite], curved[finite]
-    mid = _interior_points(vxy[start], vxy[end], sites[left], sites[right], is_point[left], curved)
-    # inside: the piece lies on the left of a generating segment (the figure is on the left of every side)
+    keep = _inside(vxy[start], vxy[end], left, right, curved, sites, np.arange(2 * n) >= n, fig_scaled)
+    start, end, left, right, curved = start[keep], end[keep], left[keep], right[keep], curved[keep]
+    used, inverse = np.unique(np.concatenate([start, end]), return_inverse=True)
+    diagram = Diagram(
+        input=inp,
+        vertices=vxy[used],
+        pieces=inverse.reshape(2, -1).T.astype(np.int64),
+        piece_sites=np.stack([left, right], axis=1).astype(np.int64),
+        curved=curved,
+        bare_counts=(len(vxy), len(edges), len(cells)),
+    )
+    _check_diagram(diagram, fig_scaled, sites, tol)
+    return diagram
+
+
+def _site_of_cell(cells: np.ndarray, inp: SegmentInput) -> np.ndarray:
+    """Our site number of each Boost cell: the segment, or the point site at the segment's start or end."""
+    n = inp.n
+    csite = cells[:, 0]
+    cat = cells[:, 1]
+    return np.where(
+        cells[:, 2] == 0,
+        csite,
+        np.where(cat == _START_POINT, n + csite, n + inp.next[np.clip(csite, 0, n - 1)]),
+    )
+
+
+def _check_infinite(vxy: np.ndarray, start: np.ndarray, end: np.ndarray, fig_scaled, tol: float) -> None:
+    """Refuse a diagram with an infinite primary edge (ends ``start``, ``end``, -1 = at infinity) starting
+    inside the figure."""
+    inf_v = np.where(start >= 0, start, end)
+    inf_v = inf_v[inf_v >= 0]
+    if not len(inf_v):
+        return
+    pts = vxy[inf_v]
+    inside = shapely.contains_xy(fig_scaled, pts[:, 0], pts[:, 1])
+    if inside.any():
+        deep = shapely.distance(fig_scaled.boundary, shapely.points(pts[inside])) > 1e3 * tol
+        if deep.any():
+            raise SkeletonError("the Voronoi diagram is broken: an infinite edge reaches into the figure")
+
+
+def _inside(p0, p1, left, right, curved, sites, is_point, fig_scaled) -> np.ndarray:
+    """Which finite pieces lie inside the figure: on the left of a generating segment (the figure is on the left
+    of every side), or, between two point sites, with an interior point inside the figure."""
+    mid = _interior_points(p0, p1, sites[left], sites[right], is_point[left], curved)
     seg_site = np.where(~is_point[left], left, right)
     has_seg = ~is_point[seg_site]
     s = sites[seg_site]
@@ -217,21 +230,7 @@ def diagram_of(inp: SegmentInput) -> Diagram:
     both_points = ~has_seg
     if both_points.any():
         keep[both_points] = shapely.contains_xy(fig_scaled, mid[both_points, 0], mid[both_points, 1])
-    start, end, left, right, curved = start[keep], end[keep], left[keep], right[keep], curved[keep]
-    used, inverse = np.unique(np.concatenate([start, end]), return_inverse=True)
-    pieces = inverse.reshape(2, -1).T.astype(np.int64)
-    verts = vxy[used]
-    piece_sites = np.stack([left, right], axis=1).astype(np.int64)
-    diagram = Diagram(
-        input=inp,
-        vertices=verts,
-        pieces=pieces,
-        piece_sites=piece_sites,
-        curved=curved,
-        bare_counts=(len(vxy), len(edges), len(cells)),
-    )
-    _check_diagram(diagram, fig_scaled, sites, tol)
-    return diagram
+    return keep
 
 
 def _interior_points(p0, p1, s_left, s_right, left_is_point, curved) -> np.ndarray:
@@ -267,8 +266,8 @@ def _check_diagram(diagram: Diagram, fig_scaled, sites: np.ndarray, tol: float) 
     ends = np.concatenate([q[:, 0], q[:, 1]])
     sl = np.concatenate([diagram.piece_sites[:, 0]] * 2)
     sr = np.concatenate([diagram.piece_sites[:, 1]] * 2)
-    dl = _point_segment_distance(v[ends], sites[sl])
-    dr = _point_segment_distance(v[ends], sites[sr])
+    dl = point_segment_distance(v[ends], sites[sl, 0:2], sites[sl, 2:4])
+    dr = point_segment_distance(v[ends], sites[sr, 0:2], sites[sr, 2:4])
     bad = np.abs(dl - dr) > tol * 1e3 + 1e-9 * np.maximum(dl, dr)
     if bad.any():
         k = int(np.flatnonzero(bad)[0])

@@ -34,8 +34,7 @@ from shapely.geometry import MultiPolygon, Polygon
 
 from medialedit.core.errors import FigureError
 from medialedit.core.raster import lattice as _lattice
-
-Figure = Polygon | MultiPolygon
+from medialedit.core.shape import Figure, clean_ring, polygonal_part
 
 
 @dataclass(frozen=True)
@@ -83,47 +82,10 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     wp = w + 2
     padded = np.zeros((h + 2, wp), dtype=np.uint8)
     padded[1:-1, 1:-1] = arr.astype(bool, copy=False)
-    pix = memoryview(padded.reshape(-1))  # indexing gives ints, as bytes would, without a copy
-
-    shells: list[tuple[list[tuple[int, int]], int]] = []  # (loop, a black point of its component)
-    holes: list[tuple[list[tuple[int, int]], int]] = []
-    seen: set[int] = set()
-    bs: list[int] = []  # black and white ends of the portals of all corridors, one corridor after another
-    ws: list[int] = []
-    corridors: list[tuple[int, int, bool, int]] = []  # (first portal, end, outer, a black point of it)
-    # The first unseen two-coloured horizontal edge in raster order of each corridor ends, on its right,
-    # at the corridor's extreme point: black for an outer ring, white for a hole. Its left end (a hole's)
-    # or right end (an outer ring's) is a black point of the component the ring belongs to.
-    for s in _lattice.horizontal_portals(padded).tolist():
-        if s in seen:
-            continue
-        outer = pix[s + 1] == 1
-        b, wt = (s + 1, s) if outer else (s, s + 1)
-        first = len(bs)
-        _lattice.walk_corridor(pix, wp, b, wt, seen, bs, ws)
-        corridors.append((first, len(bs), outer, b))
-
+    bs, ws, corridors = _walk_corridors(padded)
     bflat = np.asarray(bs)
     wflat = np.asarray(ws)
-    # Padded flat index -> image (x, y), for all portals at once (the padding shifts by one).
-    by, bx = np.divmod(bflat, wp)
-    wy, wx = np.divmod(wflat, wp)
-    bx, by, wx, wy = (bx - 1).tolist(), (by - 1).tolist(), (wx - 1).tolist(), (wy - 1).tolist()
-    partial: list[tuple[int, int, list]] = []  # portal ranges of corridors that lost something, and where
-    dropped_whole: list[tuple[int, int]] = []  # ... of outer corridors without any area
-    filled_whole: list[tuple[int, int]] = []  # ... of hole corridors without any area
-    for first, end, outer, b in corridors:
-        path = _lattice.shortest_closed_path(bx, by, wx, wy, outer, first, end)
-        loops, lost = _lattice.ring_loops(path)
-        if not loops:
-            # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
-            # (all its pixels filled).
-            (dropped_whole if outer else filled_whole).append((first, end))
-            continue
-        if lost:
-            partial.append((first, end, lost))
-        for loop in loops:
-            (shells if _lattice.signed_area2(loop) > 0 else holes).append((loop, b))
+    shells, holes, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, corridors)
 
     if not shells:
         raise FigureError(
@@ -134,7 +96,7 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     shapely.prepare(figure)
     if repaired:
         # An overlay joined or cut rings: count over every corridor point.
-        dropped, filled = _count_exact(figure, bflat, wflat, [(0, len(bs), None)], wp)
+        dropped, filled = _count_exact(figure, bflat, wflat, [(0, len(bflat), None)], wp)
     else:
         dropped, filled = _count_exact(figure, bflat, wflat, partial, wp)
         dropped += _count_unique(bflat, dropped_whole)
@@ -149,9 +111,65 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     )
 
 
+Loop = tuple[list[tuple[int, int]], int]  # a ring's vertices, and a black point of the component it belongs to
+Corridor = tuple[int, int, bool, int]  # (first portal, end, outer, a black point of it)
+
+
+def _walk_corridors(padded: np.ndarray) -> tuple[list[int], list[int], list[Corridor]]:
+    """The black and white ends of the portals of all corridors of the padded mask, one corridor after another,
+    and each corridor's portal range, kind (outer ring or hole) and a black point of it."""
+    wp = padded.shape[1]
+    pix = memoryview(padded.reshape(-1))  # indexing gives ints, as bytes would, without a copy
+    seen: set[int] = set()
+    bs: list[int] = []
+    ws: list[int] = []
+    corridors: list[Corridor] = []
+    # The first unseen two-coloured horizontal edge in raster order of each corridor ends, on its right,
+    # at the corridor's extreme point: black for an outer ring, white for a hole. Its left end (a hole's)
+    # or right end (an outer ring's) is a black point of the component the ring belongs to.
+    for s in _lattice.horizontal_portals(padded).tolist():
+        if s in seen:
+            continue
+        outer = pix[s + 1] == 1
+        b, wt = (s + 1, s) if outer else (s, s + 1)
+        first = len(bs)
+        _lattice.walk_corridor(pix, wp, b, wt, seen, bs, ws)
+        corridors.append((first, len(bs), outer, b))
+    return bs, ws, corridors
+
+
+def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: list[Corridor]) -> tuple[
+    list[Loop], list[Loop], list[tuple[int, int, list]], list[tuple[int, int]], list[tuple[int, int]]
+]:
+    """The shortest closed path of every corridor, as loops of area: (outer loops, hole loops, portal ranges of
+    corridors that lost something and where, ranges of outer corridors without any area, ranges of hole
+    corridors without any area)."""
+    # Padded flat index -> image (x, y), for all portals at once (the padding shifts by one).
+    by, bx = np.divmod(bflat, wp)
+    wy, wx = np.divmod(wflat, wp)
+    bx, by, wx, wy = (bx - 1).tolist(), (by - 1).tolist(), (wx - 1).tolist(), (wy - 1).tolist()
+    shells: list[Loop] = []
+    holes: list[Loop] = []
+    partial: list[tuple[int, int, list]] = []
+    dropped_whole: list[tuple[int, int]] = []
+    filled_whole: list[tuple[int, int]] = []
+    paths = [_lattice.shortest_closed_path(bx, by, wx, wy, outer, first, end) for first, end, outer, _ in corridors]
+    for (first, end, outer, b), (loops, lost) in zip(corridors, _lattice.ring_loops(paths), strict=True):
+        if not loops:
+            # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
+            # (all its pixels filled).
+            (dropped_whole if outer else filled_whole).append((first, end))
+            continue
+        if lost:
+            partial.append((first, end, lost))
+        for loop in loops:
+            (shells if _lattice.signed_area2(loop) > 0 else holes).append((loop, b))
+    return shells, holes, partial, dropped_whole, filled_whole
+
+
 def _assemble(
-    shells: list[tuple[list[tuple[int, int]], int]],
-    holes: list[tuple[list[tuple[int, int]], int]],
+    shells: list[Loop],
+    holes: list[Loop],
     padded: np.ndarray,
 ) -> tuple[Figure, bool]:
     """Polygons from outer loops (counter-clockwise) and hole loops (clockwise), and whether a shapely
@@ -183,7 +201,7 @@ def _assemble(
             outer = Polygon(shells[i][0])
             polys[i] = outer.difference(shapely.union_all([Polygon(hl) for hl in members[i]]))
             repaired = True
-    parts = [p for poly in polys for p in shapely.get_parts(poly) if p.geom_type == "Polygon" and not p.is_empty]
+    parts = [p for poly in polys for p in shapely.get_parts(polygonal_part(poly)) if not p.is_empty]
     result: Figure = parts[0] if len(parts) == 1 else MultiPolygon(parts)
     if not result.is_valid:
         result = shapely.union_all(parts)
@@ -206,8 +224,8 @@ def _smallest_container(loop: list[tuple[int, int]], outers: list[list[tuple[int
 def _tidy(geom: Figure) -> Figure:
     """Orientation and collinear vertices after a shapely overlay (the vertices stay lattice points)."""
     parts = []
-    for part in shapely.get_parts(geom):
-        if part.geom_type != "Polygon" or part.is_empty:
+    for part in shapely.get_parts(polygonal_part(geom)):
+        if part.is_empty:
             continue
         ext = _clean_coords(part.exterior.coords)
         if len(ext) < 3:
@@ -220,9 +238,9 @@ def _tidy(geom: Figure) -> Figure:
     return shapely.orient_polygons(out)
 
 
-def _clean_coords(coords) -> list[tuple[int, int]]:
-    ring = [(int(round(x)), int(round(y))) for x, y in list(coords)[:-1]]
-    return _lattice.clean_ring(ring)
+def _clean_coords(coords) -> np.ndarray:
+    """A ring of an overlay's output back on the lattice: rounded to integers, then cleaned."""
+    return clean_ring(np.rint(np.asarray(coords)[:-1, :2]).astype(np.int64))
 
 
 def _count_exact(

@@ -19,9 +19,9 @@ outer rings come out counter-clockwise in (x, y) numbers and holes clockwise.
 
 from __future__ import annotations
 
-from collections import deque
-
 import numpy as np
+
+from medialedit.core.shape import rings_kept
 
 
 def horizontal_portals(padded: np.ndarray) -> np.ndarray:
@@ -43,35 +43,19 @@ def walk_corridor(
     bs.append(b)
     ws.append(w)
     b0, w0 = b, w
-    down_right = wp + 1
-    down_left = wp - 1
+    # The third point t of the triangle on the left of b -> w, as an offset from b for each direction d = w - b.
+    # A horizontal edge (d = +-1) is a portal seen; on a vertical edge (d = +-wp) the square on the left is
+    # split by "\" (t as in the table) unless it is a checkerboard square with black on "/": then t + d.
+    third = {1: wp + 1, -1: -wp - 1, wp: -1, -wp: 1, wp + 1: wp, -wp - 1: -wp, wp - 1: -1, 1 - wp: 1}
     while True:
         d = w - b
-        # The third point t of the triangle on the left of b -> w.
+        t = b + third[d]
         if d == 1:
             seen.add(b)
-            t = w + wp
         elif d == -1:
             seen.add(w)
-            t = w - wp
-        elif d == wp:
-            # Vertical edge going down; the square on its left (x - 1). Its diagonal is "\" (t = b - 1)
-            # unless it is a checkerboard square with black on "/", which joins b and w - 1.
-            t = b - 1
-            if pix[t] == 0 and pix[w - 1]:
-                t = w - 1
-        elif d == -wp:
-            t = b + 1
-            if pix[t] == 0 and pix[w + 1]:
-                t = w + 1
-        elif d == down_right:
-            t = b + wp
-        elif d == -down_right:
-            t = b - wp
-        elif d == down_left:
-            t = b - 1
-        else:  # d == -down_left: up and to the right
-            t = b + 1
+        elif (d == wp or d == -wp) and pix[t] == 0 and pix[t + d]:
+            t += d
         if pix[t]:
             b = t
         else:
@@ -153,36 +137,33 @@ def shortest_closed_path(
 Box = tuple[int, int, int, int]  # (x0, y0, x1, y1), closed
 
 
-def clean_ring(ring: list[tuple[int, int]]) -> list[tuple[int, int]]:
-    """Remove repeated and collinear vertices of a closed ring, and zero-width spikes (a reversal along a line).
+def ring_loops(paths: list[list[tuple[int, int]]]) -> list[tuple[list[list[tuple[int, int]]], list[Box]]]:
+    """For each closed shortest path: its loops of area, and boxes around whatever of zero width was cut off.
 
-    The ring is a list of integer points without the closing repeat; the result may have fewer than three
-    points, meaning the ring had no area.
+    The paths are cleaned all at once (:func:`medialedit.core.shape.rings.rings_kept`), each split where it
+    touches itself (:func:`split_loops`) and each loop cleaned again; loops without area are left out. Only
+    inside the boxes (a spike's, a lost loop's, a pinch point's) can pixels of the corridor end up outside the
+    figure (black) or inside it (white); no boxes means nothing was lost.
     """
-    return _clean(ring, [])
-
-
-def ring_loops(path: list[tuple[int, int]]) -> tuple[list[list[tuple[int, int]]], list[Box]]:
-    """The loops of area of a closed shortest path, and boxes around whatever of zero width was cut off.
-
-    The path is cleaned (:func:`clean_ring`), split where it touches itself (:func:`split_loops`) and each
-    loop cleaned again; loops without area are left out. Only inside the boxes (a spike's, a lost loop's, a
-    pinch point's) can pixels of the corridor end up outside the figure (black) or inside it (white); no
-    boxes means nothing was lost.
-    """
-    boxes: list[Box] = []
-    ring = _clean(path, boxes)
-    pieces = split_loops(ring) if len(ring) >= 3 else [ring]
-    loops = []
-    for piece in pieces:
-        loop = _clean(piece, boxes) if len(pieces) > 1 else piece
-        if len(loop) >= 3 and signed_area2(loop) != 0:
-            loops.append(loop)
-        elif piece:
-            boxes.append(_box(piece))
-    if len(pieces) > 1:
-        boxes.extend((x, y, x, y) for x, y in set(pieces[0]) & set(p for q in pieces[1:] for p in q))
-    return loops, boxes
+    rings, boxes = _clean(paths)
+    out = []
+    for ring, lost in zip(rings, boxes, strict=True):
+        pieces = split_loops(ring) if len(ring) >= 3 else [ring]
+        if len(pieces) > 1:
+            cleaned, more = _clean(pieces)
+            lost.extend(box for found in more for box in found)
+        else:
+            cleaned = pieces
+        loops = []
+        for piece, loop in zip(pieces, cleaned, strict=True):
+            if len(loop) >= 3 and signed_area2(loop) != 0:
+                loops.append(loop)
+            elif piece:
+                lost.append(_box(piece))
+        if len(pieces) > 1:
+            lost.extend((x, y, x, y) for x, y in set(pieces[0]) & set(p for q in pieces[1:] for p in q))
+        out.append((loops, lost))
+    return out
 
 
 def _box(points: list[tuple[int, int]]) -> Box:
@@ -191,50 +172,72 @@ def _box(points: list[tuple[int, int]]) -> Box:
     return min(xs), min(ys), max(xs), max(ys)
 
 
-def _clean(ring: list[tuple[int, int]], boxes: list[Box]) -> list[tuple[int, int]]:
-    """The cleaned ring (see :func:`clean_ring`); adds to ``boxes`` a box around every spike removed."""
-    out: deque[tuple[int, int]] = deque()
-    for p in ring:
-        _push(out, p, boxes)
-    if len(out) >= 2:
-        _push(out, out[0], boxes)  # around the seam once more ...
-        if len(out) >= 2 and out[-1] == out[0]:
-            out.pop()  # ... without the closing repeat
-    # Close the seam, where the first vertex meets the last, until nothing changes there.
-    while len(out) >= 3:
-        if out[-1] == out[0]:
-            out.pop()
-        elif _collinear(out[-2], out[-1], out[0]):
-            _note(out[-2], out[-1], out[0], boxes)
-            out.pop()
-        elif _collinear(out[-1], out[0], out[1]):
-            _note(out[-1], out[0], out[1], boxes)
-            out.popleft()
-        else:
-            break
-    return list(out)
+def _clean(rings: list[list[tuple[int, int]]]) -> tuple[list[list[tuple[int, int]]], list[list[Box]]]:
+    """The rings without repeated, collinear or back-tracking vertices, and for each the boxes around its spikes.
+
+    Between two consecutive kept vertices k0 and k1 of a ring the removed vertices all lie on the line k0-k1.
+    When they run from k0 to k1 strictly forwards nothing of the figure was lost there; otherwise the ring went
+    out and back (a spike), and the box around k0, the removed vertices and k1 holds everything it lost. (A ring
+    left without area gets no box here: the caller boxes it whole or drops it.)
+    """
+    lengths = np.array([len(r) for r in rings], dtype=np.int64)
+    offsets = np.concatenate(([0], np.cumsum(lengths)))
+    flat = [p for r in rings for p in r]
+    pts = np.array(flat, dtype=np.int64).reshape(-1, 2)
+    kept = np.flatnonzero(rings_kept(pts, offsets))
+    ring_of = np.repeat(np.arange(len(rings)), lengths)
+    counts = np.bincount(ring_of[kept], minlength=len(rings))
+    bounds = np.concatenate(([0], np.cumsum(counts))).tolist()
+    kl = kept.tolist()
+    cleaned = [[flat[i] for i in kl[s:e]] for s, e in zip(bounds[:-1], bounds[1:], strict=True)]
+    boxes: list[list[Box]] = [[] for _ in rings]
+    if len(kept) < len(pts):
+        for ring, box in _spike_boxes(pts, offsets, kept, ring_of[kept], counts):
+            boxes[ring].append(box)
+    return cleaned, boxes
 
 
-def _collinear(p: tuple[int, int], q: tuple[int, int], r: tuple[int, int]) -> bool:
-    return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]) == 0
+def _spike_boxes(
+    pts: np.ndarray, offsets: np.ndarray, kept: np.ndarray, kept_ring: np.ndarray, counts: np.ndarray
+) -> list[tuple[int, Box]]:
+    """(ring, box) for every stretch between consecutive kept vertices that does not run straight forwards."""
+    good = counts[kept_ring] >= 3
+    kept, kept_ring = kept[good], kept_ring[good]
+    if not len(kept):
+        return []
+    n_ring = np.diff(offsets)[kept_ring]
+    nxt = _next_in_ring(kept_ring)
+    gap = (kept[nxt] - kept - 1) % n_ring
+    g = np.flatnonzero(gap)
+    if not len(g):
+        return []
+    size = gap[g] + 2  # the removed vertices and the kept ones at both ends
+    group = np.repeat(np.arange(len(g)), size)
+    step = np.arange(len(group)) - np.repeat(np.cumsum(size) - size, size)
+    start = kept[g][group]
+    base = offsets[kept_ring[g]][group]
+    members = (start - base + step) % n_ring[g][group] + base
+    run = pts[members]
+    d = (pts[kept[nxt[g]]] - pts[kept[g]])[group]
+    rel = run - pts[start]
+    off_line = d[:, 0] * rel[:, 1] - d[:, 1] * rel[:, 0] != 0
+    proj = (rel * d).sum(axis=1)
+    backwards = np.concatenate(([False], (group[1:] == group[:-1]) & (np.diff(proj) <= 0)))
+    bad = np.bincount(group[off_line | backwards], minlength=len(g)) > 0
+    firsts = np.cumsum(size) - size
+    lo = np.minimum.reduceat(run, firsts)
+    hi = np.maximum.reduceat(run, firsts)
+    rings = kept_ring[g].tolist()
+    return [(rings[k], (*lo[k].tolist(), *hi[k].tolist())) for k in np.flatnonzero(bad).tolist()]
 
 
-def _note(p: tuple[int, int], q: tuple[int, int], r: tuple[int, int], boxes: list[Box]) -> None:
-    """q (between p and r, collinear) is about to go: if the ring turned back there, a spike goes too."""
-    if (q[0] - p[0]) * (r[0] - q[0]) + (q[1] - p[1]) * (r[1] - q[1]) <= 0:
-        boxes.append(_box([p, q, r]))
-
-
-def _push(out: deque[tuple[int, int]], p: tuple[int, int], boxes: list[Box]) -> None:
-    """Append p, first popping the vertices it makes collinear (noting the spikes among them)."""
-    if out and out[-1] == p:
-        return
-    while len(out) >= 2 and _collinear(out[-2], out[-1], p):
-        _note(out[-2], out[-1], p, boxes)
-        out.pop()
-        if out[-1] == p:
-            return
-    out.append(p)
+def _next_in_ring(ring: np.ndarray) -> np.ndarray:
+    """Positions of the next entry of the same ring (cyclically) in a list sorted by ring."""
+    change = ring[1:] != ring[:-1]
+    first = np.concatenate(([True], change))
+    last = np.concatenate((change, [True]))
+    start = np.flatnonzero(first)
+    return np.where(last, start[np.cumsum(first) - 1], np.arange(len(ring)) + 1)
 
 
 def split_loops(ring: list[tuple[int, int]]) -> list[list[tuple[int, int]]]:

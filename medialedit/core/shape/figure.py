@@ -13,6 +13,7 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.errors import FigureError
+from medialedit.core.shape.rings import clean_ring
 
 #: Largest absolute coordinate a figure may have, in pixels (the exact Voronoi stage works in 32-bit integers).
 MAX_COORDINATE = 1_000_000.0
@@ -131,26 +132,7 @@ def _largest(geom: BaseGeometry) -> Polygon:
 
 
 def _clean_ring(ring: np.ndarray) -> np.ndarray | None:
-    """Drop repeated vertices and vertices where the ring goes straight on or doubles back (zero-width
-    spikes); None when fewer than three vertices remain."""
-    pts = ring
-    while True:
-        if len(pts) < 3:
-            return None
-        keep = np.any(pts != np.roll(pts, -1, axis=0), axis=1)
-        pts = pts[keep]
-        if len(pts) < 3:
-            return None
-        prev = np.roll(pts, 1, axis=0)
-        nxt = np.roll(pts, -1, axis=0)
-        a = pts - prev
-        b = nxt - pts
-        cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-        scale = np.hypot(a[:, 0], a[:, 1]) * np.hypot(b[:, 0], b[:, 1])
-        straight = np.abs(cross) <= 1e-12 * scale
-        if not straight.any():
-            return pts
-        # Remove at most every other flagged vertex per pass so that runs shrink safely.
-        idx = np.flatnonzero(straight)
-        drop = idx[np.concatenate([[True], np.diff(idx) > 1])]
-        pts = np.delete(pts, drop, axis=0)
+    """The ring cleaned with a relative tolerance of 1e-12 (see :func:`~medialedit.core.shape.rings.clean_ring`),
+    or None when fewer than three vertices remain."""
+    pts = clean_ring(ring, tolerance=1e-12)
+    return pts if len(pts) >= 3 else None
