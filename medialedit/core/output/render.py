@@ -1,20 +1,24 @@
-"""Rendering the edited figure as an image of the source's size.
+"""Rendering the edited document as a picture of the source's size, in the source's own mode.
 
-Binary sources (two colours) are drawn in their own polarity: every pixel whose centre lies in the figure
-gets the figure's colour. Centres exactly on the outline are ambiguous (the minimal-perimeter polygon runs
-through figure and background centres alike): where no rotation moved them they keep the source's value, so
-an unedited document renders as its source except where the boundary stage filled or dropped pixels.
-Colour sources move their pixels with the shape: each output pixel is mapped back through the applied
-rotations in reverse order and sampled *once* from the original source (bilinear), so no blur builds up
-with the number of edits:
+**Untouched is untouched.** The *changed region* is, for every rotation that does not cancel out (see
+:func:`medialedit.core.output.motion.effective_motions`), the moved part's old place, its new place and the joint
+disk, grown by :data:`~medialedit.core.output.region.GROW` px. Every pixel outside it is the source's own value,
+byte for byte (grey stays grey, 16-bit grey stays 16-bit, RGB gets no alpha, RGBA keeps its alpha); all the
+floating-point work happens inside the region's bounding box (a :class:`Patch`), so the cost follows the region,
+not the image. A document with no rotation, or with rotations that cancel, renders exactly as its source.
 
-- in the joint disk of rotation k the pixel turns back by a fraction of the angle that goes from 0 on the
-  disk's arc bordering the rest to 1 on the arc bordering the turned part (linearly in the angle around the
-  centre across the gaps), so the texture bends through the joint instead of tearing;
-- in the turned part: the inverse rotation; in the rest: unchanged.
+Inside the region:
 
-Where the object no longer covers, the background shows: the source outside the object, and over the
-object's old place the background colour estimated from the image border (or biharmonic inpainting).
+- *Binary sources* (two values) are drawn in their own polarity: the figure's value at every pixel centre in the
+  closed figure; centres on the outline that no rotation moved keep the source's value.
+- *Other sources* move their pixels with the shape: each pixel is mapped back through the rotations in reverse
+  order and sampled once (bilinear) from the source, so no blur builds up with the number of edits. In the joint
+  disk of a rotation the pixel turns back by a fraction of the angle that goes from 0 on the arc bordering the
+  rest to 1 on the arc bordering the turned part (linearly in the angle across the gaps), so the texture bends
+  through the joint instead of tearing. The object's matte (:func:`medialedit.core.raster.matte.estimate_matte`)
+  moves with it, soft edge included (pixels within ``GROW`` px outside the turned part follow it), and is
+  composited over the background left behind: the source with the object's old place filled by the border
+  colour or inpainting (:mod:`medialedit.core.output.fill`).
 
 Coordinates: x = column, y = row, pixel centres at integers.
 """
@@ -30,65 +34,39 @@ from scipy import ndimage
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.deform import Cut
-from medialedit.core.errors import MedialEditError
-from medialedit.core.shape.geometry import rotate_geometry, rotate_points, wrap_angle
+from medialedit.core.output.base import base_pixels, source_kind
+from medialedit.core.output.fill import (
+    background_crop,
+    check_background,
+    fill_colour,
+    native_alpha,
+    premultiply,
+    unpremultiply,
+)
+from medialedit.core.output.motion import Motion, document_motions, effective_motions
+from medialedit.core.output.region import GROW, Box, coverage, figure_raster, fill_polygons, grow
+from medialedit.core.raster.matte import estimate_matte
+from medialedit.core.raster.pixels import NativePixels, to_rgba
 
-#: Sub-samples per pixel side for antialiased edges.
-SUPERSAMPLE = 4
-#: How far (px) the object's old place is widened before it is filled with the background (its soft edge).
-FILL_GROW = 2
-
-BLACK = np.array([0, 0, 0, 255], dtype=np.uint8)
-WHITE = np.array([255, 255, 255, 255], dtype=np.uint8)
 TWO_PI = 2.0 * math.pi
+#: Extra pixels read around the changed region's box for sampling (bilinear neighbours, the soft edge).
+SAMPLE_MARGIN = GROW + 3
 
 
 @dataclass(frozen=True)
-class Motion:
-    """One rotation as rendering needs it, in the coordinates after it: centre, radius, angle (degrees,
-    (-180, 180]), the turned part, the rest, and the disk arcs (start, width) in radians of atan2 in (x, y)
-    numbers that border the rest and the turned part."""
+class Patch:
+    """The changed window of a rendered picture: ``pixels`` (native values, like the source) fill ``box``;
+    everywhere else the picture is the source's own pixels. ``region`` (h, w) bool marks the pixels inside the
+    box that the changed region holds (the others in the box are the source's too)."""
 
-    centre: tuple[float, float]
-    radius: float
-    angle: float
-    moved: BaseGeometry
-    rest: BaseGeometry
-    rest_arc: tuple[float, float]
-    moving_arc: tuple[float, float]
+    box: Box
+    pixels: np.ndarray
+    mode: str
+    region: np.ndarray
 
-    @classmethod
-    def from_cut(cls, cut: Cut, angle_deg: float) -> Motion:
-        a = wrap_angle(angle_deg)
-        o = np.asarray(cut.centre, dtype=float)
-        c1, c2 = np.asarray(cut.tangents, dtype=float)
-        b = o + np.asarray(cut.direction, dtype=float)
-        moved = rotate_geometry(cut.moving, cut.centre, a) if a else cut.moving
-        rc1, rc2, rb = rotate_points(np.array([c1, c2, b]), cut.centre, a)
-        # the rest's arc is the one between the tangent points away from the moving direction
-        rest_arc = _complement(_arc(o, c1, c2, b))
-        moving_arc = _arc(o, rc1, rc2, rb)
-        shapely.prepare(moved)
-        shapely.prepare(cut.rest)
-        return cls(cut.centre, float(cut.radius), a, moved, cut.rest, rest_arc, moving_arc)
-
-
-def _angle(o: np.ndarray, p: np.ndarray) -> float:
-    return math.atan2(p[1] - o[1], p[0] - o[0]) % TWO_PI
-
-
-def _arc(o: np.ndarray, p: np.ndarray, q: np.ndarray, through: np.ndarray) -> tuple[float, float]:
-    """The arc (start, width), counter-clockwise in atan2 terms, between the directions to p and q that
-    holds the direction to ``through``."""
-    a, b, m = _angle(o, p), _angle(o, q), _angle(o, through)
-    w = (b - a) % TWO_PI
-    if (m - a) % TWO_PI <= w:
-        return a, w
-    return b, TWO_PI - w
-
-
-def _complement(arc: tuple[float, float]) -> tuple[float, float]:
-    return (arc[0] + arc[1]) % TWO_PI, TWO_PI - arc[1]
+    def rgba(self) -> np.ndarray:
+        """The window as (h, w, 4) uint8 RGBA (what the editor shows)."""
+        return to_rgba(self.pixels, self.mode)
 
 
 def disk_fraction(theta: np.ndarray, rest_arc: tuple[float, float], moving_arc: tuple[float, float]) -> np.ndarray:
@@ -115,270 +93,261 @@ def disk_fraction(theta: np.ndarray, rest_arc: tuple[float, float], moving_arc: 
     return np.where(in_m, 1.0, np.where(in_r, 0.0, gap))
 
 
-def map_back(points: np.ndarray, motions: list[Motion]) -> tuple[np.ndarray, np.ndarray]:
-    """Map points (M, 2) of the edited figure back to the source: (source points (M, 2), untouched (M,) bool).
+@dataclass(frozen=True)
+class _Grids:
+    """One motion's pieces rasterized in a box (its after-coordinates): the turned part, its soft edge outside
+    the figure, and the rest."""
 
-    ``untouched`` is True where every rotation left the point where it was (it lay in each rest, outside the
-    disks).
-    """
-    pts = np.array(points, dtype=float, copy=True)
-    untouched = np.ones(len(pts), dtype=bool)
-    for m in reversed(motions):
-        if m.angle == 0.0:
-            continue
+    moved: np.ndarray
+    edge: np.ndarray
+    rest: np.ndarray
+
+    @classmethod
+    def of(cls, m: Motion, box: Box) -> _Grids:
+        moved = fill_polygons(m.moved, box)
+        rest = fill_polygons(m.rest, box)
+        return cls(moved, grow(moved, GROW) & ~moved & ~rest, rest)
+
+
+def _map_back_grid(
+    pts: np.ndarray, motions: list[Motion], grids: list[_Grids], box: Box, *, source_points: bool = True
+):
+    """Map points (M, 2) of the picture back to the source through ``motions`` (pieces looked up in ``grids``
+    at the nearest pixel of ``box``): (source points (M, 2), touched (M,) bool: some rotation moved it).
+    Without ``source_points`` only ``touched`` is exact (the first motion's turn is not done)."""
+    pts = np.array(pts, dtype=float, copy=True)
+    touched = np.zeros(len(pts), dtype=bool)
+    for k, m, g in zip(range(len(motions) - 1, -1, -1), reversed(motions), reversed(grids), strict=True):
         ox, oy = m.centre
         rx, ry = pts[:, 0] - ox, pts[:, 1] - oy
-        in_disk = rx * rx + ry * ry <= m.radius * m.radius
-        cand = np.flatnonzero(~in_disk & _in_bounds(pts, m.moved.bounds))
-        in_moved = np.zeros(len(pts), dtype=bool)
-        if cand.size:
-            in_moved[cand] = shapely.intersects_xy(m.moved, pts[cand, 0], pts[cand, 1])
-        if m.angle and (in_disk.any() or in_moved.any()):
-            phi = math.radians(m.angle)
-            # inverse of a screen-CCW turn by phi is a turn by +phi in atan2 terms
-            t = np.where(in_moved, phi, 0.0)
-            d = np.flatnonzero(in_disk)
-            if d.size:
-                theta = np.arctan2(ry[d], rx[d])
-                t[d] = phi * disk_fraction(theta, m.rest_arc, m.moving_arc)
-            moving = in_disk | in_moved
-            c, s = np.cos(t[moving]), np.sin(t[moving])
-            x, y = rx[moving], ry[moving]
-            pts[moving, 0] = ox + c * x - s * y
-            pts[moving, 1] = oy + s * x + c * y
-        untouched &= ~(in_disk | in_moved)
-    return pts, untouched
+        d2 = rx * rx + ry * ry
+        in_disk = d2 <= m.radius * m.radius
+        ix = np.rint(pts[:, 0]).astype(np.intp) - box.x0
+        iy = np.rint(pts[:, 1]).astype(np.intp) - box.y0
+        valid = (ix >= 0) & (ix < box.width) & (iy >= 0) & (iy < box.height)
+        ix, iy = np.clip(ix, 0, box.width - 1), np.clip(iy, 0, box.height - 1)
+        moved = valid & g.moved[iy, ix] & ~in_disk
+        edge = valid & g.edge[iy, ix] & ~in_disk & ~moved
+        band = (d2 <= (m.radius + GROW) ** 2) & ~in_disk & ~moved & ~edge & ~(valid & g.rest[iy, ix])
+        frac = in_disk | band
+        moving = moved | edge | frac
+        touched |= moving
+        if not moving.any() or (k == 0 and not source_points):
+            continue
+        phi = math.radians(m.angle)  # the inverse of a screen-CCW turn by phi is a turn by +phi in atan2 terms
+        t = np.where(moved | edge, phi, 0.0)
+        d = np.flatnonzero(frac)
+        if d.size:
+            t[d] = phi * disk_fraction(np.arctan2(ry[d], rx[d]), m.rest_arc, m.moving_arc)
+        c, s = np.cos(t[moving]), np.sin(t[moving])
+        x, y = rx[moving], ry[moving]
+        pts[moving, 0] = ox + c * x - s * y
+        pts[moving, 1] = oy + s * x + c * y
+    return pts, touched
 
 
-def _in_bounds(pts: np.ndarray, bounds: tuple[float, float, float, float]) -> np.ndarray:
-    minx, miny, maxx, maxy = bounds
-    return (pts[:, 0] >= minx) & (pts[:, 0] <= maxx) & (pts[:, 1] >= miny) & (pts[:, 1] <= maxy)
+def map_back(points: np.ndarray, motions: list[Motion]) -> tuple[np.ndarray, np.ndarray]:
+    """Map points (M, 2) of the edited picture back to the source: (source points (M, 2), untouched (M,) bool).
 
-
-def figure_raster(figure: BaseGeometry, shape: tuple[int, int]) -> np.ndarray:
-    """(H, W) bool: pixel centres (x = column, y = row) in the closed figure.
-
-    A scanline fill (Pillow) classifies the pixels; those within 2 px of the outline, where a fill rule may
-    differ from the exact predicate, are tested exactly with shapely.
+    ``untouched`` is True where every rotation left the point where it was.
     """
-    from PIL import Image, ImageDraw
-
-    h, w = shape
-    out = np.zeros((h, w), dtype=bool)
-    if figure.is_empty:
-        return out
-    minx, miny, maxx, maxy = figure.bounds
-    x0, y0 = max(0, math.ceil(minx)), max(0, math.ceil(miny))
-    x1, y1 = min(w - 1, math.floor(maxx)), min(h - 1, math.floor(maxy))
-    if x1 < x0 or y1 < y0:
-        return out
-    bw, bh = x1 - x0 + 1, y1 - y0 + 1
-    fill = Image.new("1", (bw, bh), 0)
-    edge = Image.new("1", (bw, bh), 0)
-    df, de = ImageDraw.Draw(fill), ImageDraw.Draw(edge)
-    # parts surrounding others through their holes are larger: draw them first, islands after
-    parts = [q for p in shapely.get_parts(figure) for q in shapely.get_parts(p) if q.geom_type == "Polygon"]
-    for part in sorted(parts, key=lambda p: -p.area):
-        rings = [part.exterior, *part.interiors]
-        for k, ring in enumerate(rings):
-            xy = np.asarray(ring.coords) - (x0, y0)
-            pts = [tuple(p) for p in xy.tolist()]
-            df.polygon(pts, fill=1 if k == 0 else 0)
-            de.line(pts, fill=1, width=5)
-    inside = np.asarray(fill, dtype=bool).copy()
-    band = np.asarray(edge, dtype=bool)
-    rows, cols = np.nonzero(band)
-    if rows.size:
-        shapely.prepare(figure)
-        inside[rows, cols] = shapely.intersects_xy(figure, cols + float(x0), rows + float(y0))
-    out[y0 : y1 + 1, x0 : x1 + 1] = inside
-    return out
+    pts = np.asarray(points, dtype=float)
+    eff = [m for m in motions if m.angle != 0.0]
+    if not len(pts) or not eff:
+        return pts.copy(), np.ones(len(pts), dtype=bool)
+    lo, hi = np.floor(pts.min(axis=0)) - GROW - 2, np.ceil(pts.max(axis=0)) + GROW + 2
+    box = Box(int(lo[0]), int(lo[1]), int(hi[0]) + 1, int(hi[1]) + 1)
+    src, touched = _map_back_grid(pts, eff, [_Grids.of(m, box) for m in eff], box)
+    return src, ~touched
 
 
-def coverage(figure: BaseGeometry, shape: tuple[int, int], inside: np.ndarray | None = None) -> np.ndarray:
-    """(H, W) float in [0, 1]: the share of each pixel's square covered by the figure (4 x 4 sub-samples),
-    computed only near the outline; ``inside`` is :func:`figure_raster` if already known."""
-    if inside is None:
-        inside = figure_raster(figure, shape)
-    cov = inside.astype(float)
-    band = ndimage.binary_dilation(inside, iterations=1) & ~ndimage.binary_erosion(inside, iterations=1)
-    # pixels just outside the canvas' figure test but touched by the outline
-    band |= ndimage.binary_dilation(band)
-    rows, cols = np.nonzero(band)
-    if rows.size:
-        n = SUPERSAMPLE
-        off = (np.arange(n) + 0.5) / n - 0.5
-        ox, oy = np.meshgrid(off, off)
-        sx = cols[:, None] + ox.ravel()[None, :]
-        sy = rows[:, None] + oy.ravel()[None, :]
-        hit = shapely.contains_xy(figure, sx.ravel(), sy.ravel()).reshape(sx.shape)
-        cov[rows, cols] = hit.mean(axis=1)
-    return cov
-
-
-# ---------------------------------------------------------------------------------------------- rendering
-
-
-def _source_kind(document) -> tuple[str, np.ndarray, np.ndarray]:
-    """('binary', figure colour, background colour) or ('colour', ., .), cached on the document."""
-    cache = document.render_cache
-    if "kind" in cache:
-        return cache["kind"]
-    src = document.source
-    if src is None or document.mask is None:
-        kind = ("binary", BLACK, WHITE)
-    else:
-        rgba = np.asarray(src.rgba)
-        flat = rgba.reshape(-1, 4).view(np.uint32).ravel()
-        first = flat[0]
-        others = flat[flat != first]
-        two = others.size == 0 or np.all(others == others[0])
-        mask = document.mask
-        if two and mask.any() and (~mask).any():
-            kind = ("binary", _mode_colour(rgba[mask]), _mode_colour(rgba[~mask]))
-        else:
-            kind = ("colour", BLACK, _border_colour(rgba))
-    cache["kind"] = kind
-    return kind
-
-
-def _mode_colour(pixels: np.ndarray) -> np.ndarray:
-    """The most frequent RGBA colour of pixels (..., 4) uint8."""
-    flat = np.ascontiguousarray(pixels.reshape(-1, 4)).view(np.uint32).ravel()
-    values, counts = np.unique(flat, return_counts=True)
-    return values[int(np.argmax(counts)) : int(np.argmax(counts)) + 1].view(np.uint8).copy()
-
-
-def _border_colour(rgba: np.ndarray) -> np.ndarray:
-    """The background colour estimated from the image border: the per-channel median of its pixels."""
-    border = np.concatenate([rgba[0], rgba[-1], rgba[:, 0], rgba[:, -1]])
-    return np.median(border, axis=0).round().astype(np.uint8)
-
-
-def _background(document, background: str) -> np.ndarray:
-    """The source with the object's old place filled (border colour or inpainting), cached."""
-    key = f"background:{background}"
-    cache = document.render_cache
-    if key in cache:
-        return cache[key]
-    rgba = np.asarray(document.source.rgba)
-    hole = ndimage.binary_dilation(document.mask, iterations=FILL_GROW)
-    out = rgba.copy()
-    if background == "inpaint":
-        from skimage.restoration import inpaint_biharmonic
-
-        filled = inpaint_biharmonic(rgba.astype(float) / 255.0, hole, channel_axis=-1)
-        out[hole] = np.clip(filled[hole] * 255.0 + 0.5, 0, 255).astype(np.uint8)
-    elif background == "border":
-        out[hole] = _border_colour(rgba)
-    else:
-        raise MedialEditError(f"unknown background fill {background!r}: use 'border' or 'inpaint'")
-    cache[key] = out
-    return out
-
-
-def bilinear(rgba: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Sample (H, W, 4) uint8 straight-alpha at points (M, 2) (x, y), bilinear on premultiplied colour,
-    clamped at the image border; returns (M, 4) uint8. Only the four neighbours of each point are read."""
-    h, w = rgba.shape[:2]
+def bilinear(image: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Sample (h, w, C) float32 at points (M, 2) (x, y in the window's pixels), clamped at its border: (M, C)."""
+    h, w = image.shape[:2]
     x = np.clip(pts[:, 0], 0.0, w - 1.0)
     y = np.clip(pts[:, 1], 0.0, h - 1.0)
     x0 = np.minimum(np.floor(x).astype(np.intp), max(w - 2, 0))
     y0 = np.minimum(np.floor(y).astype(np.intp), max(h - 2, 0))
     x1, y1 = np.minimum(x0 + 1, w - 1), np.minimum(y0 + 1, h - 1)
-    fx, fy = (x - x0)[:, None], (y - y0)[:, None]
-    acc = np.zeros((len(pts), 4))
-    for yy, xx, wgt in ((y0, x0, (1 - fx) * (1 - fy)), (y0, x1, fx * (1 - fy)), (y1, x0, (1 - fx) * fy),
-                        (y1, x1, fx * fy)):
-        px = rgba[yy, xx].astype(np.float64)
-        a = px[:, 3:4]
-        acc[:, :3] += px[:, :3] * (a * wgt)
-        acc[:, 3:4] += a * wgt
-    a = acc[:, 3:4]
-    rgb = np.divide(acc[:, :3], a, out=np.zeros_like(acc[:, :3]), where=a > 1e-9)
-    out = np.concatenate([rgb, a], axis=1)
-    return np.clip(out + 0.5, 0, 255).astype(np.uint8)
+    fx, fy = (x - x0).astype(np.float32)[:, None], (y - y0).astype(np.float32)[:, None]
+    top = image[y0, x0] * (1 - fx) + image[y0, x1] * fx
+    bottom = image[y1, x0] * (1 - fx) + image[y1, x1] * fx
+    return top * (1 - fy) + bottom * fy
+
+
+# ---------------------------------------------------------------------------------------------- rendering
+
+
+def render_patch(
+    document, figure: BaseGeometry | None = None, motions: list[Motion] | None = None, *,
+    antialias: bool = False, background: str = "auto",
+) -> Patch | None:
+    """The changed window of the picture of ``figure`` reached through ``motions`` (default: the document's
+    current figure and applied rotations); None when nothing changed (no rotation, or rotations that cancel)."""
+    check_background(background)
+    figure = document.figure if figure is None else figure
+    motions = document_motions(document) if motions is None else motions
+    eff = effective_motions(motions)
+    if not eff:
+        return None
+    w, h = document.size
+    box = Box(0, 0, 0, 0)
+    for m in eff:
+        box = box.union(Box.around(m.bounds(), GROW + 1, (w, h)))
+    if box.empty:
+        return None
+    region = np.zeros((box.height, box.width), dtype=bool)
+    yy, xx = np.ogrid[box.y0 : box.y1, box.x0 : box.x1]
+    for m in eff:
+        region |= fill_polygons(m.moved, box) | fill_polygons(m.moving, box)
+        region |= (xx - m.centre[0]) ** 2 + (yy - m.centre[1]) ** 2 <= m.radius**2
+    region = grow(region, GROW)
+    native = base_pixels(document, antialias)
+    kind, fg, bg = source_kind(document, native)
+    grids = [_Grids.of(m, box) for m in eff]
+    patch = np.array(native.array[box.slices], copy=True)
+    mode = native.mode
+    if kind == "binary":
+        _binary_patch(patch, figure, box, region, eff, grids, (w, h), antialias, fg, bg)
+        if mode == "1" and antialias:
+            mode = "L"
+    else:
+        rows, cols = np.nonzero(region)
+        pts = np.column_stack([cols + box.x0, rows + box.y0]).astype(float)
+        src, touched = _map_back_grid(pts, eff, grids, box)
+        _colour_patch(
+            document, patch, native, figure, box, (rows, cols), src, touched, grids[-1].rest, antialias, background
+        )
+    return Patch(box, patch, mode, region)
+
+
+def _binary_patch(patch, figure, box, region, motions, grids, size, antialias, fg, bg) -> None:
+    """Draw the figure's value at the region's pixel centres in the closed figure, the background's elsewhere;
+    centres on the outline that no rotation moved keep their value (only those are mapped back)."""
+    w, h = size
+    inside = figure_raster(figure, (h, w), box)
+    rows, cols = np.nonzero(region)
+    value = inside[rows, cols].astype(np.float64)
+    # candidates for "on the outline": figure pixels next to a pixel outside it
+    edge = inside & ~ndimage.binary_erosion(inside, border_value=1)
+    k = np.flatnonzero(edge[rows, cols])
+    keep = np.zeros(len(rows), dtype=bool)
+    if k.size:
+        pts = np.column_stack([cols[k] + box.x0, rows[k] + box.y0]).astype(float)
+        _, touched = _map_back_grid(pts, motions, grids, box, source_points=False)
+        k = k[~touched]
+        strict = shapely.contains_xy(figure, cols[k] + float(box.x0), rows[k] + float(box.y0))
+        keep[k[~strict]] = True  # strictly inside gets the figure's value anyway
+    if antialias:
+        value = coverage(figure, (h, w), inside, box)[rows, cols]
+    flat = patch.reshape(patch.shape[0], patch.shape[1], -1)
+    fgv, bgv = np.asarray(fg, np.float64), np.asarray(bg, np.float64)
+    full = 65535 if patch.dtype == np.uint16 else 255
+    new = np.clip(bgv[None, :] * (1.0 - value[:, None]) + fgv[None, :] * value[:, None] + 0.5, 0, full)
+    old = flat[rows, cols]
+    flat[rows, cols] = np.where(keep[:, None], old, new.astype(patch.dtype))
+
+
+def _colour_patch(document, patch, native, figure, box, where, src, touched, rest, antialias, background) -> None:
+    """Composite the moved pixels (colour and matte sampled at their source points) over what lies under them:
+    the source where its content stays, the background fill where the object left."""
+    rows, cols = where
+    size = document.size
+    full = native.full_scale
+    outer = box.grow(SAMPLE_MARGIN, size)
+    ai = native_alpha(native.array)
+    crop = native.array[outer.slices].astype(np.float32).reshape(outer.height, outer.width, -1)
+    pm = premultiply(crop, ai, full)
+    wide = outer.grow(GROW, size)
+    hole = grow(np.asarray(document.mask[wide.slices], dtype=bool), GROW)
+    hole = hole[outer.y0 - wide.y0 : outer.y1 - wide.y0, outer.x0 - wide.x0 : outer.x1 - wide.x0]
+    fill = background_crop(document, pm, hole, background, fill_colour(document, native.array), full)
+    use_alpha = bool(document.source.has_alpha) and not getattr(document.mask_options, "ignore_alpha", False)
+    matte = estimate_matte(document.source, document.mask, (outer.y0, outer.y1, outer.x0, outer.x1),
+                           use_alpha=use_alpha)
+    # what stays of the object: the last rotation's rest where no rotation moved the pixel
+    stay = np.array(rest, copy=True)
+    stay[rows[touched], cols[touched]] = False
+    keep = grow(stay, GROW)[rows, cols] & ~touched
+    dy, dx = box.y0 - outer.y0, box.x0 - outer.x0
+    orow, ocol = rows + dy, cols + dx
+    stays = keep | ~hole[orow, ocol]  # the source's own content is what shows there
+    flat = patch.reshape(patch.shape[0], patch.shape[1], -1)
+    gone = np.flatnonzero(~touched & ~stays)
+    if gone.size:
+        flat[rows[gone], cols[gone]] = _to_native(fill[orow[gone], ocol[gone]], ai, full, patch.dtype)
+    t = np.flatnonzero(touched)
+    if not t.size:
+        return
+    under = np.where(stays[t, None], pm[orow[t], ocol[t]], fill[orow[t], ocol[t]])
+    s = src[t] - (outer.x0, outer.y0)
+    c = pm.shape[2]
+    sampled = bilinear(np.concatenate([pm, fill, matte[..., None]], axis=2), s)  # one gather for all three
+    alpha = sampled[:, 2 * c]
+    layer = sampled[:, :c] - (1.0 - alpha)[:, None] * sampled[:, c : 2 * c]  # the object's own share: alpha F
+    if antialias:  # the exact outline's coverage limits the opacity along the new outline
+        cov = coverage(figure, (size[1], size[0]), None, box)[rows[t], cols[t]].astype(np.float32)
+        lower = np.minimum(alpha, cov)
+        layer *= np.divide(lower, alpha, out=np.zeros_like(alpha), where=alpha > 1e-6)[:, None]
+        alpha = lower
+    out = layer + (1.0 - alpha)[:, None] * under
+    flat[rows[t], cols[t]] = _to_native(out, ai, full, patch.dtype)
+
+
+def _to_native(values: np.ndarray, ai: int | None, full: float, dtype) -> np.ndarray:
+    """Premultiplied (M, C) float values as native (M, C) integers, rounded and clamped."""
+    v = unpremultiply(values[:, None, :], ai, full)[:, 0, :]
+    return np.clip(v + 0.5, 0.0, full).astype(dtype)
+
+
+def render_native(document, *, antialias: bool = False, background: str = "auto") -> NativePixels:
+    """The document's current picture in the source's own mode (see :mod:`medialedit.core.raster.pixels`)."""
+    native = base_pixels(document, antialias)
+    patch = render_patch(document, antialias=antialias, background=background)
+    out = np.array(native.array, copy=True)
+    if patch is None:
+        return NativePixels(out, native.mode)
+    out[patch.box.slices] = patch.pixels
+    return NativePixels(out, patch.mode)
+
+
+def _base_rgba(document, antialias: bool) -> np.ndarray:
+    if document.source is not None:
+        return document.source.rgba
+    native = base_pixels(document, antialias)
+    return to_rgba(native.array, native.mode)
 
 
 def render_figure(
-    document,
-    figure: BaseGeometry,
-    motions: list[Motion],
-    *,
-    antialias: bool = False,
-    background: str = "border",
+    document, figure: BaseGeometry, motions: list[Motion], *, antialias: bool = False, background: str = "auto"
 ) -> np.ndarray:
-    """Render ``figure``, reached from the document's initial figure through ``motions``; (H, W, 4) uint8."""
-    if background not in ("border", "inpaint"):
-        raise MedialEditError(f"unknown background fill {background!r}: use 'border' or 'inpaint'")
-    w, h = document.size
-    kind, fg, bg = _source_kind(document)
-    inside = figure_raster(figure, (h, w))
-    cov = coverage(figure, (h, w), inside) if antialias else None
-    if kind == "binary":
-        value = inside.astype(float)
-        if document.mask is not None and document.mask.shape == (h, w):
-            # centres exactly on the outline (the minimal-perimeter polygon runs through figure and
-            # background centres alike) keep the source's value where no rotation moved them
-            rows, cols = np.nonzero(inside)
-            edge = ~shapely.contains_xy(figure, cols.astype(float), rows.astype(float))
-            rows, cols = rows[edge], cols[edge]
-            _, untouched = map_back(np.column_stack([cols, rows]).astype(float), motions)
-            value[rows[untouched], cols[untouched]] = document.mask[rows[untouched], cols[untouched]]
-        if cov is not None:
-            value = cov
-        return _blend(np.broadcast_to(bg, (h, w, 4)), fg, value)
-    out = _background(document, background).copy()
-    shown = inside if cov is None else cov > 0
-    rows, cols = np.nonzero(shown)
-    pts = np.column_stack([cols, rows]).astype(float)
-    src, untouched = map_back(pts, motions)
-    rgba = np.asarray(document.source.rgba)
-    colours = np.empty((len(pts), 4), dtype=np.uint8)
-    colours[untouched] = rgba[rows[untouched], cols[untouched]]  # exact: no interpolation where nothing moved
-    colours[~untouched] = bilinear(rgba, src[~untouched])
-    if cov is None:
-        out[rows, cols] = colours
-        return out
-    a = cov[rows, cols][:, None]
-    out[rows, cols] = np.clip(out[rows, cols] * (1 - a) + colours * a + 0.5, 0, 255).astype(np.uint8)
+    """The picture of ``figure``, reached from the document's initial figure through ``motions``: (H, W, 4)."""
+    patch = render_patch(document, figure, motions, antialias=antialias, background=background)
+    out = np.array(_base_rgba(document, antialias), copy=True)
+    if patch is not None:
+        out[patch.box.slices] = patch.rgba()
     return out
 
 
-def _blend(bg: np.ndarray, fg: np.ndarray, value: np.ndarray) -> np.ndarray:
-    v = value[..., None]
-    out = bg.astype(float) * (1.0 - v) + fg.astype(float)[None, None, :] * v
-    return np.clip(out + 0.5, 0, 255).astype(np.uint8)
-
-
-def document_motions(document) -> list[Motion]:
-    """The motions of the document's applied steps (cached per step)."""
-    cache = document.render_cache.setdefault("motions", {})
-    motions = []
-    for step in document.steps:
-        m = cache.get(id(step))
-        if m is None or m[0] is not step:
-            m = (step, Motion.from_cut(step.cut, step.angle))
-            cache[id(step)] = m
-        motions.append(m[1])
-    # keep only the applied steps: an entry holds its step (cut, figure, skeleton) alive, and undone steps that a
-    # new rotation replaced would otherwise pile up for the document's whole life (found by the editor soak)
-    document.render_cache["motions"] = {id(s): cache[id(s)] for s in document.steps}
-    return motions
-
-
-def render(document, *, antialias: bool = False, background: str = "border") -> np.ndarray:
-    """The document's current figure as an image of its size, (H, W, 4) uint8 RGBA.
-
-    ``background`` ('border' or 'inpaint') fills the object's old place for colour sources.
-    """
+def render(document, *, antialias: bool = False, background: str = "auto") -> np.ndarray:
+    """The document's current picture as (H, W, 4) uint8 RGBA, what the editor shows (exports keep the source's
+    mode: :func:`render_native`). ``background``: 'auto', 'border' or 'inpaint' (see
+    :mod:`medialedit.core.output.fill`)."""
     return render_figure(
         document, document.figure, document_motions(document), antialias=antialias, background=background
     )
 
 
+def changed_box(document) -> tuple[int, int, int, int] | None:
+    """(x0, y0, x1, y1), ends exclusive, of the window where the current picture differs from the source (None:
+    nowhere). After a bend, the display needs uploading again only within the union of this box before and
+    after."""
+    patch = render_patch(document)
+    return None if patch is None else patch.box.as_tuple()
+
+
 def render_preview(
-    document, cut: Cut, angle_deg: float, *, antialias: bool = False, background: str = "border"
+    document, cut: Cut, angle_deg: float, *, antialias: bool = False, background: str = "auto"
 ) -> np.ndarray:
     """The picture during a drag: the document with ``cut`` (from ``begin_preview``) turned by ``angle_deg``."""
     motions = document_motions(document) + [Motion.from_cut(cut, angle_deg)]
@@ -387,8 +356,14 @@ def render_preview(
 
 __all__ = [
     "Motion",
+    "Patch",
+    "changed_box",
+    "disk_fraction",
+    "figure_raster",
     "map_back",
     "render",
     "render_figure",
+    "render_native",
+    "render_patch",
     "render_preview",
 ]

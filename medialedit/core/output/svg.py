@@ -21,7 +21,7 @@ from __future__ import annotations
 import base64
 import io
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from xml.sax.saxutils import escape, quoteattr
 
@@ -39,7 +39,7 @@ def _num(v: float) -> str:
     return "0" if text in ("-0", "") else text
 
 
-def _attrs(attrs: dict[str, object]) -> str:
+def _attrs(attrs: Mapping[str, object]) -> str:
     parts = []
     for key, value in attrs.items():
         if value is None:
@@ -77,9 +77,23 @@ class SvgDocument:
             )
 
     def add_rings(self, rings: Iterable[np.ndarray], **attrs: object) -> SvgDocument:
-        """One ``<path>`` of closed rings (each (n, 2), x, y, closing point optional), filled even-odd so that
-        holes (listed after their outer ring, as :func:`medialedit.core.shape.figure.figure_rings` gives) stay empty.
-        Defaults: ``fill="#cccccc"``, ``stroke="black"``, ``stroke_width=0.5``."""
+        """Add one ``<path>`` of closed rings, filled even-odd so that holes stay empty.
+
+        Defaults: ``fill="#cccccc"``, ``stroke="black"``, ``stroke_width=0.5``.
+
+        Parameters
+        ----------
+        rings : iterable of ndarray (n, 2)
+            The rings (x, y; closing point optional), holes after their outer ring, as
+            :func:`medialedit.core.shape.figure.figure_rings` gives them.
+        **attrs : object
+            SVG presentation attributes; an underscore becomes a hyphen, None leaves the attribute out.
+
+        Returns
+        -------
+        SvgDocument
+            This document, for chaining.
+        """
         parts = []
         for ring in rings:
             pts = np.asarray(ring, dtype=float).reshape(-1, 2)
@@ -89,13 +103,28 @@ class SvgDocument:
                 continue
             parts.append("M" + " L".join(f"{_num(x)},{_num(y)}" for x, y in pts) + " Z")
         if parts:
-            merged = {"fill": "#cccccc", "stroke": "black", "stroke_width": 0.5, "fill_rule": "evenodd"}
+            merged: dict[str, object] = {
+                "fill": "#cccccc", "stroke": "black", "stroke_width": 0.5, "fill_rule": "evenodd"
+            }
             merged.update(attrs)
             self._elements.append(f'<path d="{" ".join(parts)}"{_attrs(merged)}/>')
         return self
 
     def add_geometry(self, geom: object, **attrs: object) -> SvgDocument:
-        """A shapely ``Polygon`` or ``MultiPolygon`` (a figure), drawn as :meth:`add_rings` draws rings."""
+        """Add a shapely ``Polygon`` or ``MultiPolygon`` (a figure), drawn as :meth:`add_rings` draws rings.
+
+        Parameters
+        ----------
+        geom : shapely geometry
+            The figure; parts that are not polygons are left out.
+        **attrs : object
+            SVG presentation attributes; an underscore becomes a hyphen, None leaves the attribute out.
+
+        Returns
+        -------
+        SvgDocument
+            This document, for chaining.
+        """
         import shapely
 
         rings = []
@@ -107,24 +136,51 @@ class SvgDocument:
         return self.add_rings(rings, **attrs)
 
     def add_polyline(self, points: np.ndarray, **attrs: object) -> SvgDocument:
-        """An open polyline through ``points`` (n, 2). Defaults: ``fill="none"``, ``stroke="black"``,
-        ``stroke_width=0.5``."""
+        """Add an open polyline.
+
+        Defaults: ``fill="none"``, ``stroke="black"``, ``stroke_width=0.5``.
+
+        Parameters
+        ----------
+        points : ndarray (n, 2)
+            The vertices; fewer than two draw nothing.
+        **attrs : object
+            SVG presentation attributes; an underscore becomes a hyphen, None leaves the attribute out.
+
+        Returns
+        -------
+        SvgDocument
+            This document, for chaining.
+        """
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
         if len(pts) >= 2:
-            merged = {"fill": "none", "stroke": "black", "stroke_width": 0.5}
+            merged: dict[str, object] = {"fill": "none", "stroke": "black", "stroke_width": 0.5}
             merged.update(attrs)
             self._elements.append(f'<polyline points="{_points_text(pts)}"{_attrs(merged)}/>')
         return self
 
     def add_polylines(self, polylines: Iterable[np.ndarray], **attrs: object) -> SvgDocument:
-        """Several open polylines with the same style, as one ``<path>`` (compact for many skeleton edges)."""
+        """Add several open polylines with the same style, as one ``<path>`` (compact for many skeleton edges).
+
+        Parameters
+        ----------
+        polylines : iterable of ndarray (n, 2)
+            The polylines; those with fewer than two points are left out.
+        **attrs : object
+            SVG presentation attributes; an underscore becomes a hyphen, None leaves the attribute out.
+
+        Returns
+        -------
+        SvgDocument
+            This document, for chaining.
+        """
         parts = []
         for line in polylines:
             pts = np.asarray(line, dtype=float).reshape(-1, 2)
             if len(pts) >= 2:
                 parts.append("M" + " L".join(f"{_num(x)},{_num(y)}" for x, y in pts))
         if parts:
-            merged = {"fill": "none", "stroke": "black", "stroke_width": 0.5}
+            merged: dict[str, object] = {"fill": "none", "stroke": "black", "stroke_width": 0.5}
             merged.update(attrs)
             self._elements.append(f'<path d="{" ".join(parts)}"{_attrs(merged)}/>')
         return self
@@ -132,12 +188,28 @@ class SvgDocument:
     def add_circles(
         self, centres: np.ndarray, radii: np.ndarray | float, **attrs: object
     ) -> SvgDocument:
-        """Circles at ``centres`` (n, 2) with ``radii`` (n,) or one radius for all, in one ``<g>``.
-        Defaults: ``fill="none"``, ``stroke="black"``, ``stroke_width=0.25``."""
+        """Add circles, in one ``<g>``.
+
+        Defaults: ``fill="none"``, ``stroke="black"``, ``stroke_width=0.25``.
+
+        Parameters
+        ----------
+        centres : ndarray (n, 2)
+            The centres.
+        radii : ndarray (n,) or float
+            The radii, or one radius for all.
+        **attrs : object
+            SVG presentation attributes; an underscore becomes a hyphen, None leaves the attribute out.
+
+        Returns
+        -------
+        SvgDocument
+            This document, for chaining.
+        """
         pts = np.asarray(centres, dtype=float).reshape(-1, 2)
         rs = np.broadcast_to(np.asarray(radii, dtype=float), (len(pts),))
         if len(pts):
-            merged = {"fill": "none", "stroke": "black", "stroke_width": 0.25}
+            merged: dict[str, object] = {"fill": "none", "stroke": "black", "stroke_width": 0.25}
             merged.update(attrs)
             circles = "".join(
                 f'<circle cx="{_num(x)}" cy="{_num(y)}" r="{_num(r)}"/>' for (x, y), r in zip(pts, rs, strict=True)
@@ -146,8 +218,20 @@ class SvgDocument:
         return self
 
     def add_raster(self, rgba: np.ndarray, **attrs: object) -> SvgDocument:
-        """An (H, W, 4) or (H, W, 3) uint8 picture embedded as a PNG, pixel (row r, column c) centred at
-        (c, r); drawn without smoothing."""
+        """Add a picture embedded as a PNG, pixel (row r, column c) centred at (c, r), drawn without smoothing.
+
+        Parameters
+        ----------
+        rgba : ndarray (H, W, 4) or (H, W, 3) uint8
+            The picture.
+        **attrs : object
+            SVG presentation attributes; an underscore becomes a hyphen, None leaves the attribute out.
+
+        Returns
+        -------
+        SvgDocument
+            This document, for chaining.
+        """
         from PIL import Image
 
         arr = np.ascontiguousarray(np.asarray(rgba, dtype=np.uint8))
@@ -155,7 +239,7 @@ class SvgDocument:
         Image.fromarray(arr).save(buf, format="PNG")
         data = base64.b64encode(buf.getvalue()).decode("ascii")
         h, w = arr.shape[:2]
-        merged = {"image_rendering": "pixelated", "preserveAspectRatio": "none"}
+        merged: dict[str, object] = {"image_rendering": "pixelated", "preserveAspectRatio": "none"}
         merged.update(attrs)
         self._elements.append(
             f'<image x="-0.5" y="-0.5" width="{w}" height="{h}" href="data:image/png;base64,{data}"'
@@ -164,15 +248,37 @@ class SvgDocument:
         return self
 
     def add_text(self, x: float, y: float, text: str, **attrs: object) -> SvgDocument:
-        """A text label with its baseline starting at (x, y). Defaults: ``font_size=10``,
-        ``font_family="sans-serif"``."""
-        merged = {"font_size": 10, "font_family": "sans-serif"}
+        """Add a text label with its baseline starting at (x, y).
+
+        Defaults: ``font_size=10``, ``font_family="sans-serif"``.
+
+        Parameters
+        ----------
+        x, y : float
+            The start of the baseline, in pixels.
+        text : str
+            The label (escaped for XML).
+        **attrs : object
+            SVG presentation attributes; an underscore becomes a hyphen, None leaves the attribute out.
+
+        Returns
+        -------
+        SvgDocument
+            This document, for chaining.
+        """
+        merged: dict[str, object] = {"font_size": 10, "font_family": "sans-serif"}
         merged.update(attrs)
         self._elements.append(f'<text x="{_num(x)}" y="{_num(y)}"{_attrs(merged)}>{escape(text)}</text>')
         return self
 
     def to_string(self) -> str:
-        """The whole SVG document as text."""
+        """The whole SVG document as text.
+
+        Returns
+        -------
+        str
+            The XML, with a declaration and a trailing newline.
+        """
         head = (
             '<?xml version="1.0" encoding="UTF-8"?>\n'
             f'<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" '
@@ -180,11 +286,42 @@ class SvgDocument:
         )
         return head + "".join(e + "\n" for e in self._elements) + "</svg>\n"
 
-    def write(self, path: str | os.PathLike) -> Path:
-        """Write the document to ``path`` atomically; raises ``MedialEditError`` when it cannot."""
+    def write(self, path: str | os.PathLike[str]) -> Path:
+        """Write the document to ``path`` atomically.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The SVG file.
+
+        Returns
+        -------
+        Path
+            ``path`` as a :class:`~pathlib.Path`.
+
+        Raises
+        ------
+        MedialEditError
+            When the file cannot be written.
+        """
         return write_text_atomic(path, self.to_string())
 
 
 def rings_svg(width: int, height: int, rings: Sequence[np.ndarray], **attrs: object) -> str:
-    """Shortcut: an SVG of one set of rings on a white background."""
+    """An SVG of one set of rings on a white background (a shortcut of :class:`SvgDocument`).
+
+    Parameters
+    ----------
+    width, height : int
+        The image size in pixels.
+    rings : sequence of ndarray (n, 2)
+        The rings, as :meth:`SvgDocument.add_rings` takes them.
+    **attrs : object
+        Presentation attributes of the rings' path.
+
+    Returns
+    -------
+    str
+        The SVG document as text.
+    """
     return SvgDocument(width, height, background="white").add_rings(rings, **attrs).to_string()

@@ -1,0 +1,133 @@
+"""The object's matte: its per-pixel opacity, and the background estimated from the image border.
+
+The matte is what lets a soft (antialiased) edge move with the part it belongs to. It is found in the same terms
+as the binarization (:func:`medialedit.core.raster.image.figure_mask`):
+
+- an image with a meaningful alpha channel: the alpha itself;
+- otherwise the distance of each pixel from the background, the border's median (the colour distance for colour
+  images, the grey difference for grey ones, both in [0, 1]): across the edge, a pixel of an object of colour F
+  antialiased over a background B has the colour a F + (1 - a) B, whose distance from B grows linearly with its
+  opacity a. So within :data:`EDGE_BAND` px of the mask's outline the matte is that distance ramped linearly
+  from the *background level* (the median distance of the background near the edge) to the *object level* (the
+  median distance of the object just inside the edge), clamped to [0, 1]; inside the mask it is 1, outside 0.
+
+Everything here works on a window of the image (rows y0:y1, columns x0:x1), so that the cost follows the part of
+the picture that changes, not the picture. Arrays are indexed [row, column]; x = column, y = row.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import ndimage
+
+#: Width (px) of the band on each side of the mask's outline where the matte is estimated.
+EDGE_BAND = 2
+#: A border is plain when this share of its pixels lie within :data:`PLAIN_TOLERANCE` of its median colour.
+PLAIN_SHARE = 0.9
+PLAIN_TOLERANCE = 0.06
+
+Window = tuple[int, int, int, int]  # (y0, y1, x0, x1)
+
+
+def border_pixels(array: np.ndarray) -> np.ndarray:
+    """The pixels of the image border (rows 0 and H-1, columns 0 and W-1), each once: (N,) or (N, C)."""
+    a = np.asarray(array)
+    if a.shape[0] <= 2 or a.shape[1] <= 2:
+        return a.reshape(-1, *a.shape[2:])
+    return np.concatenate([a[0], a[-1], a[1:-1, 0], a[1:-1, -1]], axis=0)
+
+
+def border_colour(array: np.ndarray) -> np.ndarray:
+    """The per-channel median of the border pixels of ``array`` (native values, float64; (C,) or ())."""
+    return np.median(border_pixels(array).astype(np.float64), axis=0)
+
+
+def border_is_plain(values: np.ndarray) -> bool:
+    """Whether the border of ``values`` ((H, W) or (H, W, C) in [0, 1]) is one plain colour: at least
+    :data:`PLAIN_SHARE` of its pixels within :data:`PLAIN_TOLERANCE` (Euclidean / sqrt(C)) of its median."""
+    b = border_pixels(values).astype(np.float64)
+    b = b.reshape(len(b), -1)
+    d = np.sqrt(((b - np.median(b, axis=0)) ** 2).mean(axis=1))
+    return bool(np.mean(d <= PLAIN_TOLERANCE) >= PLAIN_SHARE)
+
+
+def background_distance(values: np.ndarray, background: np.ndarray | float) -> np.ndarray:
+    """(h, w) float32: each pixel's distance from the background value in [0, 1], as the binarization measures
+    it (colour (h, w, 3): Euclidean / sqrt(3); grey (h, w): the signed difference)."""
+    crop = np.asarray(values, dtype=np.float32)
+    if crop.ndim == 3:
+        d = crop - np.asarray(background, dtype=np.float32)
+        return np.sqrt((d * d).sum(axis=2) / 3.0)
+    return crop - np.float32(background)
+
+
+def estimate_matte(
+    source,
+    mask: np.ndarray,
+    window: Window,
+    background: np.ndarray | float | None = None,
+    *,
+    use_alpha: bool | None = None,
+) -> np.ndarray:
+    """The object's opacity (h, w) float32 in [0, 1] on ``window`` of the image.
+
+    Parameters
+    ----------
+    source : SourceImage
+        The decoded image.
+    mask : ndarray (H, W) bool
+        The figure mask of the whole image (True = object).
+    window : (y0, y1, x0, x1)
+        The rows and columns wanted.
+    background : array or float, optional
+        The background value in ``source.values``' terms (default: the border's median).
+    use_alpha : bool, optional
+        Take the alpha channel (default: when the source has a meaningful one).
+
+    Returns
+    -------
+    ndarray (h, w) float32
+        The opacity in [0, 1].
+    """
+    y0, y1, x0, x1 = window
+    if source.has_alpha if use_alpha is None else use_alpha:
+        return source.rgba[y0:y1, x0:x1, 3].astype(np.float32) / 255.0
+    m = np.asarray(mask[y0:y1, x0:x1], dtype=bool)
+    out = m.astype(np.float32)
+    if not m.any() or m.all():
+        return out
+    inner = ndimage.binary_erosion(m, iterations=EDGE_BAND, border_value=1)
+    outer = ndimage.binary_dilation(m, iterations=EDGE_BAND)
+    band = outer & ~inner
+    if not band.any():
+        return out
+    if background is None:
+        background = np.median(border_pixels(source.values), axis=0)
+    d = background_distance(source.values[y0:y1, x0:x1], background)
+    if not source.is_colour and np.median(d[m]) < 0:
+        d = -d  # a dark object on a light background: the object's side is positive
+    lo, hi = _levels(d, m, inner, outer)
+    if not hi > lo + 1e-6:
+        return out
+    ramp = np.clip((d[band] - lo) / (hi - lo), 0.0, 1.0)
+    out[band] = ramp
+    return out
+
+
+def _levels(d: np.ndarray, m: np.ndarray, inner: np.ndarray, outer: np.ndarray) -> tuple[float, float]:
+    """(background level, object level): the median distance just outside the band and just inside it."""
+    far_out = ndimage.binary_dilation(outer, iterations=2) & ~outer
+    deep = inner & ~ndimage.binary_erosion(inner, iterations=2, border_value=1)
+    lo = float(np.median(d[far_out])) if far_out.any() else float(np.median(d[~m]))
+    hi = float(np.median(d[deep])) if deep.any() else float(np.median(d[m]))
+    return lo, hi
+
+
+__all__ = [
+    "EDGE_BAND",
+    "background_distance",
+    "border_colour",
+    "border_is_plain",
+    "border_pixels",
+    "estimate_matte",
+]
