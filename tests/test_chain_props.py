@@ -17,10 +17,9 @@ from scipy import ndimage
 
 from medialedit.core.deform import cut_fragment, resolve_joint
 from medialedit.core.errors import FigureError, MedialEditError
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.raster.boundary import trace_boundary
-from medialedit.core.shape.figure import figure_from_points
-from medialedit.core.shape.geometry import rotation_matrix
+from medialedit.core.medial import build_skeleton
+from medialedit.core.raster import trace_boundary
+from medialedit.core.shape import figure_from_points, rotation_matrix
 
 TOL = 1e-6
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.errors import MedialEditError
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
@@ -19,7 +20,7 @@ from skimage import data
 from medialedit.cli import main
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.output.fill import pull_push
-from medialedit.core.output.region import disk_structure, grow
+from medialedit.core.output.region import GROW, Box, changed_region, disk_structure, grow
 from medialedit.core.raster.image import MaskOptions, SourceImage
 from medialedit.core.raster.matte import estimate_matte
 from medialedit.core.raster.objects import nearest_true, pick_object
@@ -32,6 +33,24 @@ def test_grow_is_the_disk_dilation(h, w, radius, seed):
     mask = np.random.default_rng(seed).random((h, w)) < 0.08
     expected = ndimage.binary_dilation(mask, structure=disk_structure(radius)) if radius else mask
     assert np.array_equal(grow(mask, radius), expected)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(3, 9), st.floats(0.5, 9.0))
+def test_changed_region_is_exactly_the_centres_within_two_pixels(seed, n, radius):
+    """Pixel centres within 2 px of the polygons or the disk: shapely's distance to every centre of the box and
+    the disk's analytic distance decide (1e-9 either side of 2 px for rounding)."""
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(5.0, 35.0, (n, 2))
+    polygon = shapely.convex_hull(shapely.multipoints(pts)).buffer(rng.uniform(0.0, 1.5), quad_segs=3)
+    thin = shapely.LineString(rng.uniform(0.0, 40.0, (2, 2))).buffer(0.2)  # a sliver no fill would catch
+    centre = (float(rng.uniform(0, 40)), float(rng.uniform(0, 40)))
+    box = Box(-3, 2, 44, 41)
+    region = changed_region([([polygon, thin], centre, radius)], box)
+    yy, xx = np.mgrid[box.y0 : box.y1, box.x0 : box.x1].astype(float)
+    d = shapely.distance(shapely.union(polygon, thin), shapely.points(xx.ravel(), yy.ravel())).reshape(xx.shape)
+    d = np.minimum(d, np.maximum(0.0, np.hypot(xx - centre[0], yy - centre[1]) - radius))
+    assert np.all(region[d <= GROW - 1e-9]) and not np.any(region[d > GROW + 1e-9])
 
 
 def test_pull_push_keeps_the_known_and_fills_a_plain_colour_exactly():

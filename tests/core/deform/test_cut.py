@@ -1,4 +1,5 @@
-"""The rotation of a fragment at a joint (medialedit.core.deform.cut), checked against analytic rotations.
+"""The cut at a joint and the rotation of a fragment (medialedit.core.deform.cut), checked against analytic
+rotations.
 
 Oracles: rectangles turned with explicit cos/sin in the screen convention, pixel grids tested by hand-written
 inside-rectangle tests, shapely areas of the analytic pieces, and the skeleton's own samples.
@@ -15,7 +16,6 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon, box
 
-from medialedit.core.shape.geometry import wrap_angle
 from medialedit.core.deform import (
     Cut,
     Joint,
@@ -26,97 +26,10 @@ from medialedit.core.deform import (
     snap_joint,
     split_at,
 )
-from medialedit.core.errors import DeformationError, SkeletonError
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.shape.figure import figure_from_points
-
-
-def t_shape(arm_half: int = 10, arm_end: int = 180, body: tuple[int, int, int, int] = (20, 20, 100, 100)):
-    """A square body with a horizontal rectangular arm on its right side, centred at y = 60."""
-    x0, y0, x1, y1 = body
-    cy = (y0 + y1) // 2
-    pts = [(x0, y0), (x1, y0), (x1, cy - arm_half), (arm_end, cy - arm_half), (arm_end, cy + arm_half),
-           (x1, cy + arm_half), (x1, y1), (x0, y1)]
-    return figure_from_points(pts)
-
-
-@pytest.fixture(scope="module")
-def tee():
-    figure = t_shape()
-    return figure, build_skeleton(figure)
-
-
-def screen_rotate(points: np.ndarray, centre, angle_deg: float) -> np.ndarray:
-    """Independent screen-CCW rotation: +x turns towards -y (up the screen) for a positive angle."""
-    t = math.radians(angle_deg)
-    d = np.asarray(points, float) - centre
-    x = d[:, 0] * math.cos(t) + d[:, 1] * math.sin(t)
-    y = -d[:, 0] * math.sin(t) + d[:, 1] * math.cos(t)
-    return np.column_stack([x, y]) + centre
-
-
-def grid(shape=(220, 260)):
-    """Sample points of a pixel grid, offset from the lattice so that no sample falls on an integer line
-    (the test figures have integer sides, and turned by 90 degrees they stay on them)."""
-    ys, xs = np.mgrid[0 : shape[0], 0 : shape[1]]
-    return xs + 0.3, ys + 0.15
-
-
-def raster(geom, shape=(220, 260)):
-    xs, ys = grid(shape)
-    return shapely.contains_xy(geom, xs, ys)
-
-
-def iou(a: np.ndarray, b: np.ndarray) -> float:
-    return (a & b).sum() / max(1, (a | b).sum())
-
-
-def geom_iou(a, b) -> float:
-    return a.intersection(b).area / a.union(b).area
-
-
-# ------------------------------------------------------------------------------------ snapping and sides
-
-
-def test_snap_inside_an_edge_gives_the_nearest_axis_point(tee):
-    _, sk = tee
-    p = snap_joint(sk, 140.0, 57.0)
-    assert p.node is None and p.edge is not None
-    # the arm's axis is y = 60: the nearest skeleton point to (140, 57) is (140, 60), radius = half-width
-    assert p.x == pytest.approx(140.0, abs=1e-6) and p.y == pytest.approx(60.0, abs=1e-6)
-    assert p.r == pytest.approx(10.0, abs=1e-6)
-
-
-def test_snap_to_a_vertex_within_the_snap_radius(tee):
-    _, sk = tee
-    nodes = np.asarray(sk.nodes)
-    inner = np.flatnonzero(np.asarray(sk.node_radius) > 5)
-    k = inner[0]
-    p = snap_joint(sk, nodes[k, 0] + 2.0, nodes[k, 1] + 1.0, snap=4.0)
-    assert p.node is not None
-    d_all = np.hypot(nodes[:, 0] - (nodes[k, 0] + 2.0), nodes[:, 1] - (nodes[k, 1] + 1.0))
-    assert p.node == int(np.argmin(d_all))
-
-
-def test_snap_far_from_the_skeleton_is_refused(tee):
-    _, sk = tee
-    with pytest.raises(SkeletonError, match="no skeleton near"):
-        snap_joint(sk, 240.0, 200.0)
-    with pytest.raises(SkeletonError):
-        snap_joint(sk, 140.0, 75.0, max_distance=5.0)  # 15 px beside the arm's axis
-    with pytest.raises(DeformationError):
-        snap_joint(sk, float("nan"), 60.0)
-
-
-def test_choose_side_follows_the_target(tee):
-    _, sk = tee
-    p = snap_joint(sk, 140.0, 60.0)
-    tip = choose_side(sk, p, 175.0, 60.0)
-    body = choose_side(sk, p, 40.0, 40.0)
-    assert (tip.edge, tip.towards) != (body.edge, body.towards)
-    assert cut_fragment(sk, Joint(p, tip)).moving.covers(Point(175, 60))
-    assert cut_fragment(sk, Joint(p, body)).moving.covers(Point(40, 40))
-
+from medialedit.core.errors import DeformationError
+from medialedit.core.medial import build_skeleton
+from medialedit.core.shape import figure_from_points, wrap_angle
+from tests.core.deform._deform import geom_iou, grid, iou, raster, screen_rotate, t_shape
 
 # ------------------------------------------------------------------------------------------- the cut
 
@@ -188,7 +101,7 @@ def _rigidity_case(arm_half: int, arm_end: int, joint_x: float, angle: float):
     return figure, new, o, float(p.r), turned
 
 
-@settings(max_examples=15)
+@settings(max_examples=min(15, settings().max_examples))
 @given(
     arm_half=st.integers(6, 14),
     arm_len=st.integers(45, 80),
@@ -327,7 +240,7 @@ def star_polygons(draw):
     return figure_from_points(pts)
 
 
-@settings(max_examples=25)
+@settings(max_examples=min(25, settings().max_examples))
 @given(figure=star_polygons(), pick=st.integers(0, 10_000), angle=st.floats(-170, 170))
 def test_cuts_of_random_polygons_tile_the_figure(figure, pick, angle):
     sk = build_skeleton(figure)
@@ -355,3 +268,93 @@ def test_cuts_of_random_polygons_tile_the_figure(figure, pick, angle):
     assert turned.difference(new).area < 1e-3 * turned.area + 1e-6
     exact_disk = Point(p.x, p.y).buffer(p.r, quad_segs=256)
     assert new.difference(shapely.union_all([cut.rest, turned, exact_disk])).area < 1e-3
+
+
+# ---------------------------------------------------------------------------- split_at on hand-made cuts
+
+_SQUARE = box(0, 0, 40, 40)
+
+
+def test_split_at_a_corner_gives_the_quarter_and_the_bisector():
+    o, c1, c2 = (20.0, 20.0), np.array([40.0, 20.0]), np.array([20.0, 40.0])
+    moving, rest, b = split_at(_SQUARE, o, 20.0, c1, c2, np.array([1.0, 0.2]))
+    assert moving.symmetric_difference(box(20, 20, 40, 40)).area < 1e-9
+    assert rest.symmetric_difference(_SQUARE.difference(box(20, 20, 40, 40))).area < 1e-9
+    assert b == pytest.approx(np.array([1.0, 1.0]) / math.sqrt(2), abs=1e-12)
+    # the other way: the three quarters move, the bisector flips
+    moving, rest, b = split_at(_SQUARE, o, 20.0, c1, c2, np.array([-1.0, -0.3]))
+    assert moving.symmetric_difference(_SQUARE.difference(box(20, 20, 40, 40))).area < 1e-9
+    assert b == pytest.approx(-np.array([1.0, 1.0]) / math.sqrt(2), abs=1e-12)
+    # integer input works the same
+    moving, _, b = split_at(_SQUARE, (20, 20), 20, [40, 20], [20, 40], [1, 0])
+    assert moving.symmetric_difference(box(20, 20, 40, 40)).area < 1e-9
+
+
+def test_split_at_opposite_radii_cuts_straight_across():
+    o, c1, c2 = (20.0, 20.0), np.array([20.0, 0.0]), np.array([20.0, 40.0])
+    moving, rest, b = split_at(_SQUARE, o, 20.0, c1, c2, np.array([1.0, 0.3]))
+    assert moving.symmetric_difference(box(20, 0, 40, 40)).area < 1e-9
+    assert b == pytest.approx([1.0, 0.0], abs=1e-12)
+    moving, rest, b = split_at(_SQUARE, o, 20.0, c2, c1, np.array([-1.0, -0.3]))
+    assert moving.symmetric_difference(box(0, 0, 20, 40)).area < 1e-9
+    assert b == pytest.approx([-1.0, 0.0], abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    "c1, c2",
+    [((40.0, 20.0), (40.0, 20.0)), ((20.0, 20.0), (20.0, 40.0)), ((40.0, 20.0), (20.0, 20.0)),
+     ((40.0, 20.0), (40.0, 20.0 + 1e-10))],
+)
+def test_split_at_refuses_coinciding_tangent_points(c1, c2):
+    with pytest.raises(DeformationError, match="^the joint's tangent points coincide: nothing is cut off there$"):
+        split_at(_SQUARE, (20.0, 20.0), 20.0, np.array(c1), np.array(c2), np.array([1.0, 0.0]))
+
+
+def test_split_at_refuses_radii_ending_on_two_rings():
+    ring = Polygon([(0, 0), (100, 0), (100, 100), (0, 100)], [[(20, 20), (80, 20), (80, 80), (20, 80)]])
+    with pytest.raises(DeformationError, match=r"^the joint at \(50\.0, 10\.0\) lies on a loop"):
+        split_at(ring, (50.0, 10.0), 10.0, np.array([50.0, 0.0]), np.array([50.0, 20.0]), np.array([1.0, 0.0]))
+
+
+def test_split_at_picks_the_component_holding_the_joint():
+    two = shapely.MultiPolygon([box(0, 0, 40, 40), box(100, 0, 140, 40)])
+    moving, rest, _ = split_at(two, (120.0, 20.0), 20.0, np.array([120.0, 0.0]), np.array([120.0, 40.0]),
+                               np.array([1.0, 0.0]))
+    assert moving.symmetric_difference(box(120, 0, 140, 40)).area < 1e-9
+    assert rest.symmetric_difference(shapely.union(box(0, 0, 40, 40), box(100, 0, 120, 40))).area < 1e-9
+
+
+# ------------------------------------------------------------------------------ the cut's own figures
+
+
+def test_a_cut_without_its_cached_base_gives_the_same_figures(tee):
+    import dataclasses
+
+    _, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    cut = cut_fragment(sk, Joint(p, choose_side(sk, p, 175.0, 60.0)))
+    bare = dataclasses.replace(cut, _base=None)
+    for a in (0.0, 30.0, -75.0):
+        assert bare.figure_at(a).symmetric_difference(cut.figure_at(a)).area < 1e-9
+    assert cut.figure_at(0.0).geom_type in ("Polygon", "MultiPolygon")
+    # without tangent points the result is the normalized preview; with them the corners sit on the circle,
+    # filling the chord notches beside C1 and C2 on the uncovered side
+    plain = dataclasses.replace(cut, tangents=None).result(30.0)
+    assert plain.symmetric_difference(cut.figure_at(30.0)).area < 1e-6
+    assert cut.result(30.0).area - plain.area > 1e-3
+    assert cut.result(30.0).difference(plain).area == pytest.approx(cut.result(30.0).area - plain.area, abs=1e-9)
+
+
+def test_the_cut_reports_its_joint_circle_and_direction(tee):
+    _, sk = tee
+    p = snap_joint(sk, 140.0, 60.0)
+    joint = Joint(p, choose_side(sk, p, 175.0, 60.0))
+    cut = cut_fragment(sk, joint)
+    assert cut.joint is joint and cut.centre == (140.0, 60.0) and cut.radius == pytest.approx(10.0)
+    assert cut.direction == pytest.approx((1.0, 0.0), abs=1e-12)
+    assert sorted(map(tuple, cut.tangents.tolist())) == [(140.0, 50.0), (140.0, 70.0)]
+    assert math.pi * (10 - 0.05) ** 2 < cut.disk.area < math.pi * 100  # inscribed, chord error 0.05
+    assert cut.rest.union(cut.disk).covers(Point(140, 60).buffer(9.9))
+    assert cut.result(0.0).symmetric_difference(cut.rest.union(cut.moving)).area < 0.5
+    with pytest.raises(DeformationError, match="angle"):
+        cut.result(float("nan"))

@@ -8,10 +8,8 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from medialedit.core.medial.prune import prune
-from medialedit.core.medial.reconstruct import reconstruct
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.medial import build_skeleton, prune, reconstruct
+from medialedit.core.raster import trace_boundary
 from tests.core import _masks
 
 

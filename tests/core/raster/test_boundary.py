@@ -16,8 +16,8 @@ from scipy.spatial import ConvexHull
 from skimage import data
 
 from medialedit.core.errors import FigureError
-from medialedit.core.raster.boundary import trace_boundary
-from medialedit.core.shape.figure import normalize_figure
+from medialedit.core.raster import trace_boundary
+from medialedit.core.shape import normalize_figure
 from tests.core._masks import (
     centres,
     clean_mask,

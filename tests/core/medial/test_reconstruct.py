@@ -6,9 +6,8 @@ import numpy as np
 import pytest
 import shapely
 
-from medialedit.core.medial.reconstruct import reconstruct, reconstruct_raster
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.medial import build_skeleton, reconstruct, reconstruct_raster
+from medialedit.core.raster import trace_boundary
 from tests.core import _masks
 from tests.core._skeleton_oracles import iou
 

@@ -5,13 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from medialedit.core.errors import FigureError
-from medialedit.core.shape.figure import (
-    MAX_COORDINATE,
-    figure_covers,
-    figure_from_points,
-    figure_rings,
-    normalize_figure,
-)
+from medialedit.core.shape import MAX_COORDINATE, figure_covers, figure_from_points, figure_rings, normalize_figure
 
 
 def test_square_with_collinear_and_repeated_points_is_cleaned():

@@ -12,10 +12,9 @@ from PIL import Image
 from skimage import data
 
 from medialedit.core.deform import Cut
-from medialedit.core.edit.document import SESSION_VERSION, EditDocument, Rotation
+from medialedit.core.edit import SESSION_VERSION, EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError, SessionError, SkeletonError
-from medialedit.core.raster.boundary import trace_boundary
-from medialedit.core.raster.image import MaskOptions
+from medialedit.core.raster import MaskOptions, trace_boundary
 
 TEE = [(20, 20), (100, 20), (100, 50), (180, 50), (180, 70), (100, 70), (100, 100), (20, 100)]
 
@@ -171,6 +170,33 @@ def test_session_round_trip_from_an_image(horse_png, tmp_path):
     assert loaded.figure.equals_exact(doc.figure, 0.0)
 
 
+def test_session_keeps_the_mask_options(tmp_path):
+    """A session made with non-default threshold, invert and min_speck reloads the same mask and figure: each
+    option changes the mask of this image, so a session that dropped any of them would reload another one."""
+    import dataclasses
+
+    img = np.full((120, 120), 255, np.uint8)
+    img[20:80, 20:60] = 0  # a black block with a 2 x 2 white pinhole
+    img[40:42, 40:42] = 255
+    img[20:80, 70:100] = 150  # a grey block: figure or not depending on the threshold
+    img[100:102, 100:102] = 0  # a 2 x 2 black speck
+    png = tmp_path / "options.png"
+    Image.fromarray(img, mode="L").save(png)
+    options = MaskOptions(threshold=0.7, invert=True, min_speck=10)
+    doc = EditDocument.from_image(png, options)
+    for name in ("threshold", "invert", "min_speck"):
+        default = dataclasses.replace(options, **{name: getattr(MaskOptions(), name)})
+        assert not np.array_equal(EditDocument.from_image(png, default).mask, doc.mask), name
+    path = tmp_path / "options.json"
+    doc.save_session(path)
+    saved = json.loads(path.read_text())["mask_options"]
+    assert (saved["threshold"], saved["invert"], saved["min_speck"]) == (0.7, True, 10)
+    loaded = EditDocument.load_session(path)
+    assert loaded.mask_options == options
+    assert np.array_equal(loaded.mask, doc.mask)
+    assert wkb(loaded.figure) == wkb(doc.figure)
+
+
 def test_session_keeps_only_the_applied_operations_and_the_drawn_polygon(tmp_path):
     doc = EditDocument.from_polygon(TEE, size=(300, 200))
     doc.apply(Rotation(140, 60, 175, 60, 30))
@@ -277,6 +303,8 @@ def test_session_write_is_atomic(tmp_path):
 # ------------------------------------------------------------------------------------ a long random run
 
 
+@pytest.mark.slow
+@pytest.mark.soak
 def test_two_hundred_random_rotations_on_the_horse(horse_png):
     """200 rotations at random joints (radius >= 3 px), towards random skeleton points, by random angles in
     [-60, 60] degrees. Allowed refusals: a joint on a loop around a hole (the overlaps make holes), which

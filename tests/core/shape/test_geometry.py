@@ -5,7 +5,7 @@ import shapely
 from hypothesis import given
 from hypothesis import strategies as st
 
-from medialedit.core.shape.geometry import disk, rotate_geometry, rotate_points, rotation_matrix
+from medialedit.core.shape import disk, rotate_geometry, rotate_points, rotation_matrix
 
 angles = st.floats(-720, 720, allow_nan=False)
 

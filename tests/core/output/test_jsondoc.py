@@ -3,9 +3,8 @@ import json
 import numpy as np
 import shapely
 
-from medialedit.core.medial.prune import prune
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.output.jsondoc import figure_json, skeleton_json
+from medialedit.core.medial import build_skeleton, prune
+from medialedit.core.output import figure_json, skeleton_json
 
 
 def test_figure_block_counts_rings_and_pixels():

@@ -7,7 +7,7 @@ import pytest
 import shapely
 
 from medialedit.core.errors import SkeletonError
-from medialedit.core.medial.skeleton import CHORD_TOLERANCE, build_skeleton
+from medialedit.core.medial import CHORD_TOLERANCE, build_skeleton
 
 
 def _radius_ok(sk, figure) -> None:
@@ -141,14 +141,20 @@ def test_sites_of_edges():
     assert set(np.flatnonzero(~sk.site_is_point).tolist()) <= set(everything.tolist())
 
 
-def test_refuses_garbage():
+def test_refuses_garbage(monkeypatch):
     from medialedit.core.errors import FigureError
+    from medialedit.core.medial import voronoi
 
     with pytest.raises(FigureError):
         build_skeleton(shapely.Polygon())
     with pytest.raises(FigureError):
         build_skeleton(shapely.box(0, 0, 3e9, 1))
-    assert issubclass(SkeletonError, Exception)
+    # a diagram that fails its checks is refused with a SkeletonError, never turned into a wrong skeleton
+    real = voronoi.run_boost
+    monkeypatch.setattr(voronoi, "run_boost", lambda a, b: (lambda v, e, f, c: (v + 0.25, e, f, c))(*real(a, b)))
+    with pytest.raises(SkeletonError, match="^the Voronoi diagram is broken: ") as info:
+        build_skeleton(shapely.box(0, 0, 10, 4))
+    assert "\n" not in str(info.value)
 
 
 def _h_shape() -> shapely.Polygon:
@@ -243,7 +249,7 @@ def test_nearest_point_is_the_true_nearest():
     ],
 )
 def test_touching_rings(fig, components, cycles):
-    from medialedit.core.medial.reconstruct import reconstruct
+    from medialedit.core.medial import reconstruct
 
     assert fig.is_valid
     sk = build_skeleton(fig)
@@ -254,25 +260,3 @@ def test_touching_rings(fig, components, cycles):
     _radius_ok(sk, sk.figure)
     rec = reconstruct(sk)
     assert rec.intersection(fig).area / rec.union(fig).area > 0.999
-
-
-def test_check_catches_tampering():
-    import dataclasses
-
-    sk = build_skeleton(_h_shape())
-    sk.check()
-    pts = sk.points.copy()
-    pts[len(pts) // 2, 2] *= 1.001  # one radius off by 0.1 %
-    with pytest.raises(SkeletonError, match="radius"):
-        dataclasses.replace(sk, points=pts).check()
-    pts = sk.points.copy()
-    pts[len(pts) // 2, 0] += 0.5  # one sample moved off the medial axis
-    with pytest.raises(SkeletonError):
-        dataclasses.replace(sk, points=pts).check()
-    swapped = sk.piece_sites[:, ::-1].copy()
-    with pytest.raises(SkeletonError, match="left, right"):
-        dataclasses.replace(sk, piece_sites=swapped).check()
-    deg = sk.node_degree.copy()
-    deg[0] += 1
-    with pytest.raises(SkeletonError, match="degree"):
-        dataclasses.replace(sk, node_degree=deg).check()

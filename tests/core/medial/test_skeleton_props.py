@@ -9,9 +9,8 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from medialedit.core.errors import FigureError
-from medialedit.core.medial.reconstruct import reconstruct
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.medial import build_skeleton, reconstruct
+from medialedit.core.raster import trace_boundary
 from tests.core import _masks
 from tests.core._skeleton_oracles import (
     check_against_point_voronoi,
@@ -80,7 +79,7 @@ def test_letters(name):
 
 
 def test_hand_drawn_polygon_with_and_without_holes():
-    from medialedit.core.shape.figure import figure_from_points
+    from medialedit.core.shape import figure_from_points
 
     t = np.linspace(0, 2 * np.pi, 37)[:-1]
     star = np.column_stack([100 + (40 + 25 * np.cos(5 * t)) * np.cos(t), 80 + (40 + 25 * np.cos(5 * t)) * np.sin(t)])
@@ -113,7 +112,7 @@ def star_polygons(draw):
     if draw(st.booleans()):
         hole = shapely.Point(cx, cy).buffer(min(radii.min() * 0.5, 4), quad_segs=draw(st.integers(1, 4)))
         poly = poly.difference(hole)
-    from medialedit.core.shape.figure import normalize_figure
+    from medialedit.core.shape import normalize_figure
 
     try:
         return normalize_figure(poly)
@@ -121,6 +120,7 @@ def star_polygons(draw):
         assume(False)
 
 
+@pytest.mark.slow
 @given(star_polygons())
 def test_random_polygons(fig):
     sk = build_skeleton(fig)

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from PIL import Image
 
 from medialedit.core.errors import ImageError
-from medialedit.core.raster.image import MaskOptions, SourceImage, clean_specks, figure_mask, read_image
+from medialedit.core.raster import MaskOptions, SourceImage, clean_specks, figure_mask, read_image
 
 H, W = 40, 50
 

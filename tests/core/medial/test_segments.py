@@ -1,4 +1,8 @@
-"""The Boost wrapper: exact input checks, the scaling rule, the kept diagram's own guarantees."""
+"""The input of the Voronoi stage (medialedit.core.medial.segments): exact segment checks against Boost's rules,
+the scaling rule, ring cleaning and orientation, and the split where a hole touches the exterior.
+
+Oracles: shapely intersections for crossings, hand-made integer cases near 2**57 where float64 would round.
+"""
 
 from __future__ import annotations
 
@@ -7,9 +11,8 @@ import pytest
 import shapely
 
 from medialedit.core.errors import FigureError
-from medialedit.core.medial import voronoi
-from medialedit.core.medial.segments import MAX_SCALED, SCALE, prepare_input, segment_problems
-from medialedit.core.medial.voronoi import voronoi_diagram
+from medialedit.core.medial import prepare_input, segment_problems
+from medialedit.core.medial.segments import MAX_SCALED, SCALE
 
 
 def _segs(*pairs):
@@ -138,27 +141,6 @@ def test_a_broken_integer_figure_is_repaired():
     assert inp.figure.is_valid and inp.figure.area == pytest.approx(50.0)
 
 
-def test_diagram_vertices_are_equidistant_and_inside():
-    fig = shapely.Polygon([(0, 0), (20, 0), (20, 8), (9, 8), (9, 20), (0, 20)]).difference(shapely.box(3, 3, 6, 6))
-    dg = voronoi_diagram(fig)
-    sites = dg.input.sites()
-    v = dg.vertices
-    for k in (0, 1):
-        ends = dg.pieces[:, k]
-        d0 = voronoi._point_segment_distance(v[ends], sites[dg.piece_sites[:, 0]])
-        d1 = voronoi._point_segment_distance(v[ends], sites[dg.piece_sites[:, 1]])
-        np.testing.assert_allclose(d0, d1, rtol=1e-12, atol=1e-12)
-    assert shapely.intersects_xy(fig, v[:, 0], v[:, 1]).all()
-    # both kinds of pieces are there: straight ones and parabolas (around the reflex corner and the hole)
-    assert dg.curved.any() and (~dg.curved).any()
-    # no secondary edge is kept: no piece between a side and its own endpoint
-    n = dg.input.n
-    seg, pt = dg.piece_sites.min(axis=1), dg.piece_sites.max(axis=1)
-    mixed = (seg < n) & (pt >= n)
-    own = (pt[mixed] - n == seg[mixed]) | (pt[mixed] - n == dg.input.next[seg[mixed]])
-    assert not own.any()
-
-
 def test_a_hole_touching_the_exterior_splits_the_side():
     fig = shapely.Polygon([(0, 0), (20, 0), (20, 20), (0, 20)], [[(0, 10), (10, 5), (10, 15)]])
     inp = prepare_input(fig)
@@ -168,59 +150,6 @@ def test_a_hole_touching_the_exterior_splits_the_side():
     assert inp.n == 3 + 5
     assert sum(1 for p in inp.vertices.tolist() if p == [0, 10]) == 2
     assert shapely.equals(inp.figure, fig)
-
-
-def _corrupt(monkeypatch, change):
-    real = voronoi.run_boost
-
-    def broken(a, b):
-        vxy, edges, flags, cells = real(a, b)
-        return change(vxy.copy(), edges.copy(), flags, cells)
-
-    monkeypatch.setattr(voronoi, "run_boost", broken)
-
-
-_L = shapely.Polygon([(0, 0), (20, 0), (20, 8), (9, 8), (9, 20), (0, 20)])
-
-
-def test_a_diagram_with_moved_vertices_is_refused(monkeypatch):
-    from medialedit.core.errors import SkeletonError
-
-    rng = np.random.default_rng(0)
-    _corrupt(monkeypatch, lambda v, e, f, c: (v + rng.normal(0, 1e-3, v.shape), e, f, c))
-    with pytest.raises(SkeletonError, match="equidistant|outside"):
-        voronoi_diagram(_L)
-
-
-def test_a_diagram_with_a_vertex_outside_is_refused(monkeypatch):
-    from medialedit.core.errors import SkeletonError
-
-    def outside(v, e, f, c):
-        inner = int(np.argmax(v[:, 0] + v[:, 1] * 0.01 - 100 * (v[:, 0] > 19)))  # some vertex inside
-        v[inner] = (100.0, 100.0)
-        return v, e, f, c
-
-    _corrupt(monkeypatch, outside)
-    with pytest.raises(SkeletonError):
-        voronoi_diagram(_L)
-
-
-def test_an_infinite_edge_inside_the_figure_is_refused(monkeypatch):
-    from medialedit.core.errors import SkeletonError
-
-    def cut(v, e, f, c):
-        # make one primary edge between two inner vertices infinite at one end
-        inner = (v[:, 0] > 1) & (v[:, 0] < 19) & (v[:, 1] > 1) & (v[:, 1] < 7)
-        for h in range(0, len(e), 2):
-            if f[h, 0] and e[h, 0] >= 0 and e[h, 1] >= 0 and inner[e[h, 0]] and inner[e[h, 1]]:
-                e[h, 1] = -1
-                e[h + 1, 0] = -1
-                break
-        return v, e, f, c
-
-    _corrupt(monkeypatch, cut)
-    with pytest.raises(SkeletonError, match="infinite"):
-        voronoi_diagram(_L)
 
 
 @pytest.mark.filterwarnings("ignore:invalid value")

@@ -8,6 +8,7 @@ measure must reject.
 
 from __future__ import annotations
 
+import importlib
 import math
 
 import numpy as np
@@ -17,10 +18,12 @@ from PIL import Image
 from scipy import ndimage
 from skimage import data
 
-from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.errors import MedialEditError
-from medialedit.core.output import render as rendering
-from medialedit.core.output.render import render, render_preview
+from medialedit.core.output import render, render_preview
+
+# the module (the package exports the function render under the same name)
+rendering = importlib.import_module("medialedit.core.output.render")
 
 BG = (226, 214, 186)
 H, W = 200, 260
@@ -90,10 +93,10 @@ def test_unedited_binary_renders_as_its_source(horse_png, which):
     out = render(doc)
     grey = np.asarray(Image.open(path).convert("L"))
     assert out.shape == (328, 400, 4) and out.dtype == np.uint8 and np.all(out[..., 3] == 255)
-    # the same pixels, but those the boundary stage filled (the horse's tail slit) or dropped
-    differ = out[..., 0] != grey
-    assert differ.sum() == doc.filled_pixels + doc.dropped_pixels
-    assert np.all(out[..., 0][differ] == grey[doc.mask][0])  # filled with the figure's colour
+    # issue 10: no edit renders exactly the source, even where the boundary stage filled (the horse's tail
+    # slit) or dropped pixels (the figure there is unchanged, so the picture is too)
+    assert doc.filled_pixels + doc.dropped_pixels > 0
+    assert np.array_equal(out[..., 0], grey)
 
 
 def test_binary_after_a_rotation_sets_the_pixel_centres_inside_the_figure(horse_png):
@@ -106,12 +109,14 @@ def test_binary_after_a_rotation_sets_the_pixel_centres_inside_the_figure(horse_
     boundary = doc.figure.boundary
     ys, xs = np.mgrid[0:328, 0:400]
     far = shapely.distance(boundary, shapely.points(xs.ravel(), ys.ravel())).reshape(328, 400) > 0.5
-    assert np.array_equal((out == 255)[far], inside[far])
     # away from the turned part and the joint the picture is untouched, pixel for pixel
     cut = doc.steps[0].cut
     touched = shapely.intersects_xy(cut.moving.buffer(2), xs, ys) | shapely.intersects_xy(
         shapely.union(rendering.Motion.from_cut(cut, 30).moved, cut.disk).buffer(2), xs, ys
     )
+    # issue 10: inside the changed region the pixel centres in the figure are set; outside it the source stays
+    # (where the boundary stage filled the tail's slit the figure and the source differ, and the source wins)
+    assert np.array_equal((out == 255)[far & touched], inside[far & touched])
     assert np.array_equal((out == 255)[~touched], unedited[~touched])
 
 

@@ -11,11 +11,10 @@ import pytest
 import shapely
 from PIL import Image, ImageSequence
 
-from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.errors import MedialEditError
-from medialedit.core.medial.prune import prune
-from medialedit.core.output.export import export_gif, export_json, export_png, export_svg, gif_frames
-from medialedit.core.output.render import render
+from medialedit.core.medial import prune
+from medialedit.core.output import export_gif, export_json, export_png, export_svg, gif_frames, render
 
 TEE = [(20, 20), (100, 20), (100, 50), (180, 50), (180, 70), (100, 70), (100, 100), (20, 100)]
 SVG = "{http://www.w3.org/2000/svg}"

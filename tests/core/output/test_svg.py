@@ -5,7 +5,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from shapely.geometry import Polygon
 
-from medialedit.core.output.svg import SvgDocument
+from medialedit.core.output import SvgDocument
 
 NS = "{http://www.w3.org/2000/svg}"
 
