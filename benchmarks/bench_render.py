@@ -144,7 +144,8 @@ def _colour_render(folder: Path, repeats: int) -> tuple[float, float, float]:
 
 
 def _compression(folder: Path) -> list[list[object]]:
-    """Encode time and size of the 13 MP output and of a 2 MP colour picture at zlib levels 1, 3 and 6."""
+    """Encode time and size of the 13 MP output and of a 2 MP colour picture at zlib levels 1, 3 and 6, and with
+    Pillow's ``optimize`` (which forces level 9)."""
     rows = []
     pictures = [("13 MP silhouette", folder / "out-13.png"), ("2 MP colour", folder / "colour-src.png")]
     for label, path in pictures:
@@ -152,11 +153,12 @@ def _compression(folder: Path) -> list[list[object]]:
             continue
         with Image.open(path) as im:
             im.load()
-            for level in (1, 3, 6):
+            for level, optimize in ((1, False), (3, False), (6, False), (9, True)):
                 buf = io.BytesIO()
                 t0 = time.perf_counter()
-                im.save(buf, format="PNG", compress_level=level)
-                rows.append([label, level, (time.perf_counter() - t0) * 1000.0, len(buf.getvalue()) / 1e6])
+                im.save(buf, format="PNG", compress_level=level, optimize=optimize)
+                name = f"{level} + optimize" if optimize else level
+                rows.append([label, name, (time.perf_counter() - t0) * 1000.0, len(buf.getvalue()) / 1e6])
     return rows
 
 

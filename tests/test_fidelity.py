@@ -1,8 +1,8 @@
 """Faithful pictures from real images (issue 10): images nobody here drew, each bent once at a joint of its own
 skeleton, written as PNG and read back.
 
-Oracles, all independent of the renderer: shapely's distance to the moved part's old place, new place and the
-joint disk (the changed region, grown by 2 px plus half a pixel's diagonal for rasterization); scipy's
+Oracles, all independent of the renderer: shapely's exact distance to the moved part's old place and new place
+and the analytic distance to the joint disk (every changed pixel within 2 px + 1e-6 of one of them); scipy's
 ``map_coordinates`` sampling the source turned analytically; edge profiles across the outline, measured on the
 source around the part's old place and on the output around its new place; Pillow reading the written file.
 """
@@ -31,9 +31,9 @@ FONTS = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
     "/usr/share/fonts/truetype/liberation/LiberationSans-Bold.ttf",
 ]
-#: Pixels farther than this from the changed region's polygons must be the source's (2 px growth + under 1 px
-#: of the library polygon fill, which takes in pixels whose centres lie up to about 0.93 px outside).
-REGION_SLACK = 3.0
+#: Every changed pixel's centre lies within this of the moved part's old place, its new place or the joint disk
+#: (the changed region is exactly those grown by 2 px; 1e-6 for rounding).
+REGION_SLACK = 2.0 + 1e-6
 ANGLE = 25.0
 
 
@@ -110,6 +110,20 @@ def _screen_rotate(xy: np.ndarray, centre, angle_deg: float) -> np.ndarray:
                     axis=-1)
 
 
+def _changed_far(out: np.ndarray, source: np.ndarray, parts, centre, radius: float) -> np.ndarray:
+    """The distances beyond :data:`REGION_SLACK` of the changed pixels' centres from ``parts`` (polygons) and
+    the closed disk (``centre``, ``radius``), by shapely's exact distance and the disk's analytic one: empty
+    when every changed pixel lies in the changed region."""
+    diff = out != source
+    changed = diff if diff.ndim == 2 else diff.any(axis=-1)
+    rows, cols = np.nonzero(changed)
+    x, y = cols.astype(float), rows.astype(float)
+    to_disk = np.maximum(0.0, np.hypot(x - centre[0], y - centre[1]) - radius)
+    to_parts = shapely.distance(shapely.union_all(parts), shapely.points(x, y))
+    d = np.minimum(to_disk, to_parts)
+    return d[d > REGION_SLACK]
+
+
 def _read(path: Path) -> tuple[np.ndarray, str]:
     with Image.open(path) as im:
         im.load()
@@ -165,12 +179,10 @@ def test_one_bend_is_faithful(name, tmp_path):
     assert out_mode == mode and out.shape == source.shape and out.dtype == source.dtype
     cut, angle = doc.steps[0].cut, doc.steps[0].angle
     moved = shapely.affinity.rotate(cut.moving, -angle, origin=cut.centre)  # screen-CCW = negative in (x, y)
-    changed = shapely.union_all([cut.moving, moved, disk(cut.centre, cut.radius)])
     h, w = source.shape[:2]
     ys, xs = np.mgrid[0:h, 0:w]
-    far = ~shapely.intersects_xy(changed.buffer(REGION_SLACK), xs.astype(float), ys.astype(float))
-    # every pixel outside the changed region is identical to the source
-    assert np.array_equal(out[far], source[far])
+    # every pixel outside the changed region (old place, new place, joint disk, grown by 2 px) is the source's
+    assert _changed_far(out, source, [cut.moving, moved], cut.centre, cut.radius).size == 0
     assert not np.array_equal(out, source)
     # inside, the moved part matches the source turned analytically
     deep = shapely.intersects_xy(moved.buffer(-3.0), xs.astype(float), ys.astype(float))
@@ -185,9 +197,8 @@ def test_one_bend_is_faithful(name, tmp_path):
     before = _edge_widths(source, ring, cut.centre, cut.radius, 0.0, lambda p: p)
     after = _edge_widths(out, ring, cut.centre, cut.radius, angle,
                          lambda p: _screen_rotate(p[None], cut.centre, angle)[0])
-    if len(before) >= 5 and len(after) >= 5:
-        assert np.median(after) >= 0.75 * np.median(before) - 0.25
-        assert np.median(after) <= 1.35 * np.median(before) + 0.25
+    if len(before) >= 5 and len(after) >= 5:  # bilinear resampling: measured -0.5 to +0.5 px (0.25 px steps)
+        assert abs(np.median(after) - np.median(before)) <= 0.5
 
 
 @pytest.mark.parametrize("name", ["lizard", "camera", "logo"])
@@ -239,6 +250,5 @@ def test_sixteen_bit_grey_stays_sixteen_bit(tmp_path):
     assert mode == "I;16" and out.dtype == np.uint16
     cut = doc.steps[0].cut
     moved = shapely.affinity.rotate(cut.moving, -40, origin=cut.centre)
-    changed = shapely.union_all([cut.moving, moved, disk(cut.centre, cut.radius)]).buffer(REGION_SLACK)
-    far = ~shapely.intersects_xy(changed, xx.astype(float), yy.astype(float))
-    assert np.array_equal(out[far], value[far]) and not np.array_equal(out, value)
+    assert _changed_far(out, value, [cut.moving, moved], cut.centre, cut.radius).size == 0
+    assert not np.array_equal(out, value)

@@ -48,6 +48,8 @@ def _find_kind(document, native: NativePixels):
     mask = document.mask
     if mask is None:
         return "binary", np.zeros(flat.shape[2], a.dtype), np.full(flat.shape[2], 255, a.dtype)
+    if a.ndim == 2 and a.dtype == np.uint8 and a.flags.c_contiguous and mask.flags.c_contiguous:
+        return _grey_kind(a, np.asarray(mask, dtype=bool))
     v0 = flat[0, 0].copy()
     is0 = _equal(flat, v0)
     if is0.all() or not mask.any() or mask.all():
@@ -61,6 +63,27 @@ def _find_kind(document, native: NativePixels):
     on0 = int(np.count_nonzero(is0 & mask))
     fg, bg = (v0, v1) if on0 * 2 >= int(np.count_nonzero(mask)) else (v1, v0)
     return "binary", fg, bg
+
+
+def _grey_kind(a: np.ndarray, mask: np.ndarray):
+    """:func:`_find_kind` of (H, W) uint8 pixels, by Pillow's histograms (of the image, and under the mask)."""
+    from PIL import Image
+
+    image = Image.frombuffer("L", a.shape[::-1], a, "raw", "L", 0, 1)
+    counts = np.asarray(image.histogram())
+    levels = np.flatnonzero(counts)
+    if len(levels) != 2:
+        return "colour", None, None
+    under = np.asarray(image.histogram(mask=Image.frombuffer("L", mask.shape[::-1], mask.view(np.uint8), "raw",
+                                                             "L", 0, 1)))
+    total = int(under.sum())
+    if total == 0 or total == a.size:
+        return "colour", None, None
+    v0 = int(a[0, 0])
+    v1 = int(levels[0] if levels[1] == v0 else levels[1])
+    # the figure's value is the one most of the mask holds
+    fg, bg = (v0, v1) if int(under[v0]) * 2 >= total else (v1, v0)
+    return "binary", np.array([fg], np.uint8), np.array([bg], np.uint8)
 
 
 def _equal(flat: np.ndarray, value: np.ndarray) -> np.ndarray:

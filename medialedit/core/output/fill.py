@@ -31,7 +31,7 @@ def resolve_background(document, background: str) -> str:
         return background
     cache = document.render_cache
     if "plain_border" not in cache:
-        cache["plain_border"] = border_is_plain(document.source.values)
+        cache["plain_border"] = border_is_plain(document.source)
     return "border" if cache["plain_border"] else "inpaint"
 
 

@@ -125,33 +125,53 @@ def _polygons(geom: BaseGeometry) -> list[BaseGeometry]:
     return sorted((p for p in parts if not p.is_empty), key=lambda p: -p.area)
 
 
+class _Canvas:
+    """An (h, w) uint8 array and a Pillow image drawing straight into its memory (no copy out), or, where Pillow
+    would not share it, an image whose pixels are copied out at the end."""
+
+    def __init__(self, w: int, h: int) -> None:
+        from PIL import Image, ImageDraw
+
+        self.array = np.zeros((h, w), dtype=np.uint8)
+        image = Image.frombuffer("L", (w, h), self.array, "raw", "L", 0, 1)
+        image.readonly = 0  # draw into the array's memory (it is ours and writable)
+        image.putpixel((0, 0), 1)
+        self.shared = bool(self.array[0, 0] == 1)
+        image.putpixel((0, 0), 0)
+        if not self.shared:
+            image = Image.new("L", (w, h), 0)
+        self.image = image
+        self.draw = ImageDraw.Draw(image)
+
+    def mask(self) -> np.ndarray:
+        """The drawn pixels (nonzero) as (h, w) bool."""
+        if self.shared:
+            return self.array.view(bool)
+        return np.asarray(self.image, dtype=np.uint8).astype(bool)
+
+
 def fill_polygons(geom: BaseGeometry | None, box: Box, *, outline: int = 0) -> np.ndarray | tuple:
     """(h, w) bool of ``box``: the pixels Pillow's polygon fill puts in ``geom`` (exact away from the outline).
 
     With ``outline`` > 0, also returns the pixels within about ``outline`` / 2 px of the outline (a line of
     that width drawn along every ring), as ``(inside, band)``.
     """
-    from PIL import Image, ImageDraw
-
     h, w = box.height, box.width
     if geom is None or geom.is_empty or box.empty:
         inside = np.zeros((h, w), dtype=bool)
         return (inside, inside.copy()) if outline else inside
-    fill = Image.new("1", (w, h), 0)
-    draw = ImageDraw.Draw(fill)
-    band_image = Image.new("1", (w, h), 0) if outline else None
-    edge = ImageDraw.Draw(band_image) if band_image is not None else None
+    fill = _Canvas(w, h)
+    edge = _Canvas(w, h) if outline else None
     origin = np.array([box.x0, box.y0], dtype=float)
     for part in _polygons(geom):
         for k, ring in enumerate([part.exterior, *part.interiors]):
             xy = (np.asarray(ring.coords) - origin).ravel().tolist()
-            draw.polygon(xy, fill=1 if k == 0 else 0)
+            fill.draw.polygon(xy, fill=1 if k == 0 else 0)
             if edge is not None:
-                edge.line(xy, fill=1, width=outline)
-    inside = np.asarray(fill, dtype=bool).copy()
-    if band_image is not None:
-        return inside, np.asarray(band_image, dtype=bool).copy()
-    return inside
+                edge.draw.line(xy, fill=1, width=outline)
+    if edge is not None:
+        return fill.mask(), edge.mask()
+    return fill.mask()
 
 
 def figure_raster(figure: BaseGeometry, shape: tuple[int, int], box: Box | None = None) -> np.ndarray:
@@ -168,6 +188,59 @@ def figure_raster(figure: BaseGeometry, shape: tuple[int, int], box: Box | None 
         shapely.prepare(figure)
         inside[rows, cols] = shapely.intersects_xy(figure, cols + float(window.x0), rows + float(window.y0))
     return inside
+
+
+def changed_region(parts: list[tuple[list[BaseGeometry], tuple[float, float], float]], box: Box) -> np.ndarray:
+    """(h, w) bool of ``box``: the pixel centres within :data:`GROW` px (closed) of some part, exactly.
+
+    Each part is (polygons, disk centre, disk radius): a rotation's turned part and its place before, and its
+    joint disk. For each polygon, its buffers by :data:`GROW` px and by :data:`GROW` + 0.01 px (whose arcs are
+    chords: the first lies inside the exact offset, the second around it) split the pixels: Pillow's fill of
+    the wider buffer, away from its outline, is in the region; near that outline, a centre strictly inside the
+    narrower buffer is in, one outside the wider is out, and the few in between are tested with shapely's
+    exact distance. The disk is tested analytically (distance from its centre at most radius + :data:`GROW`).
+    """
+    region = np.zeros((box.height, box.width), dtype=bool)
+    if box.empty:
+        return region
+    for geoms, centre, radius in parts:
+        for geom in geoms:
+            if geom is not None and not geom.is_empty:
+                _offset_into(region, box, polygonal_part(geom))
+        _disk_into(region, box, centre, radius + GROW)
+    return region
+
+
+def _offset_into(region: np.ndarray, box: Box, geom: BaseGeometry) -> None:
+    """Set the pixels of ``region`` (of ``box``) whose centres lie within :data:`GROW` px of ``geom``."""
+    narrow = geom.buffer(GROW, quad_segs=16)
+    wide = geom.buffer(GROW + 0.01, quad_segs=16)  # chords at >= 2.0076 px: around the exact offset
+    inside, band = fill_polygons(wide, box, outline=5)
+    region |= inside & ~band
+    rows, cols = np.nonzero(band)
+    if not rows.size:
+        return
+    x, y = cols + float(box.x0), rows + float(box.y0)
+    shapely.prepare(narrow)
+    shapely.prepare(wide)
+    sure = shapely.contains_xy(narrow, x, y)
+    maybe = np.flatnonzero(~sure & shapely.intersects_xy(wide, x, y))
+    if maybe.size:
+        shapely.prepare(geom)
+        sure[maybe] = shapely.dwithin(geom, shapely.points(x[maybe], y[maybe]), GROW)
+    region[rows[sure], cols[sure]] = True
+
+
+def _disk_into(region: np.ndarray, box: Box, centre: tuple[float, float], radius: float) -> None:
+    """Set the pixels of ``region`` (of ``box``) whose centres lie in the closed disk."""
+    cx, cy = centre
+    sub = Box(math.floor(cx - radius), math.floor(cy - radius), math.ceil(cx + radius) + 1,
+              math.ceil(cy + radius) + 1).intersection(box)
+    if sub.empty:
+        return
+    yy, xx = np.ogrid[sub.y0 : sub.y1, sub.x0 : sub.x1]
+    disk_px = (xx - cx) ** 2 + (yy - cy) ** 2 <= radius * radius
+    region[sub.y0 - box.y0 : sub.y1 - box.y0, sub.x0 - box.x0 : sub.x1 - box.x0] |= disk_px
 
 
 def coverage(
@@ -194,4 +267,4 @@ def coverage(
     return cov
 
 
-__all__ = ["GROW", "Box", "coverage", "disk_structure", "figure_raster", "fill_polygons", "grow"]
+__all__ = ["GROW", "Box", "changed_region", "coverage", "disk_structure", "figure_raster", "fill_polygons", "grow"]

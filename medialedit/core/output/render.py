@@ -30,7 +30,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from scipy import ndimage
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.deform import Cut
@@ -44,8 +43,8 @@ from medialedit.core.output.fill import (
     unpremultiply,
 )
 from medialedit.core.output.motion import Motion, document_motions, effective_motions
-from medialedit.core.output.region import GROW, Box, coverage, figure_raster, fill_polygons, grow
-from medialedit.core.raster.matte import estimate_matte
+from medialedit.core.output.region import GROW, Box, changed_region, coverage, figure_raster, fill_polygons, grow
+from medialedit.core.raster.matte import erode_cross, estimate_matte
 from medialedit.core.raster.pixels import NativePixels, to_rgba
 
 TWO_PI = 2.0 * math.pi
@@ -101,20 +100,48 @@ class _Grids:
     moved: np.ndarray
     edge: np.ndarray
     rest: np.ndarray
+    box: Box
 
     @classmethod
     def of(cls, m: Motion, box: Box) -> _Grids:
-        moved = fill_polygons(m.moved, box)
-        rest = fill_polygons(m.rest, box)
-        return cls(moved, grow(moved, GROW) & ~moved & ~rest, rest)
+        moved = np.asarray(fill_polygons(m.moved, box))
+        rest = np.asarray(fill_polygons(m.rest, box))
+        return cls(moved, grow(moved, GROW) & ~moved & ~rest, rest, box)
+
+    def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(moved, edge, rest) of points (M, 2), looked up at their nearest pixels (False outside the box)."""
+        box = self.box
+        ix = np.rint(pts[:, 0]).astype(np.intp) - box.x0
+        iy = np.rint(pts[:, 1]).astype(np.intp) - box.y0
+        valid = (ix >= 0) & (ix < box.width) & (iy >= 0) & (iy < box.height)
+        ix, iy = np.clip(ix, 0, box.width - 1), np.clip(iy, 0, box.height - 1)
+        return valid & self.moved[iy, ix], valid & self.edge[iy, ix], valid & self.rest[iy, ix]
 
 
-def _map_back_grid(
-    pts: np.ndarray, motions: list[Motion], grids: list[_Grids], box: Box, *, source_points: bool = True
-):
-    """Map points (M, 2) of the picture back to the source through ``motions`` (pieces looked up in ``grids``
-    at the nearest pixel of ``box``): (source points (M, 2), touched (M,) bool: some rotation moved it).
-    Without ``source_points`` only ``touched`` is exact (the first motion's turn is not done)."""
+@dataclass(frozen=True)
+class _Exact:
+    """One motion's pieces tested exactly at points (for a few points in a large box: no rasters)."""
+
+    motion: Motion
+
+    def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(moved, edge, rest) of points (M, 2): in the closed turned part, within :data:`GROW` px outside it
+        and not in the rest, in the closed rest."""
+        m = self.motion
+        x, y = pts[:, 0], pts[:, 1]
+        moved = shapely.intersects_xy(m.moved, x, y)
+        rest = shapely.intersects_xy(m.rest, x, y)
+        edge = np.zeros(len(pts), dtype=bool)
+        k = np.flatnonzero(~moved & ~rest)
+        if k.size:
+            edge[k] = shapely.dwithin(m.moved, shapely.points(x[k], y[k]), GROW)
+        return moved, edge, rest
+
+
+def _map_back_grid(pts: np.ndarray, motions: list[Motion], grids: list, *, source_points: bool = True):
+    """Map points (M, 2) of the picture back to the source through ``motions`` (pieces looked up in ``grids``,
+    one :class:`_Grids` or :class:`_Exact` a motion): (source points (M, 2), touched (M,) bool: some rotation
+    moved it). Without ``source_points`` only ``touched`` is exact (the first motion's turn is not done)."""
     pts = np.array(pts, dtype=float, copy=True)
     touched = np.zeros(len(pts), dtype=bool)
     for k, m, g in zip(range(len(motions) - 1, -1, -1), reversed(motions), reversed(grids), strict=True):
@@ -122,13 +149,10 @@ def _map_back_grid(
         rx, ry = pts[:, 0] - ox, pts[:, 1] - oy
         d2 = rx * rx + ry * ry
         in_disk = d2 <= m.radius * m.radius
-        ix = np.rint(pts[:, 0]).astype(np.intp) - box.x0
-        iy = np.rint(pts[:, 1]).astype(np.intp) - box.y0
-        valid = (ix >= 0) & (ix < box.width) & (iy >= 0) & (iy < box.height)
-        ix, iy = np.clip(ix, 0, box.width - 1), np.clip(iy, 0, box.height - 1)
-        moved = valid & g.moved[iy, ix] & ~in_disk
-        edge = valid & g.edge[iy, ix] & ~in_disk & ~moved
-        band = (d2 <= (m.radius + GROW) ** 2) & ~in_disk & ~moved & ~edge & ~(valid & g.rest[iy, ix])
+        g_moved, g_edge, g_rest = g.at(pts)
+        moved = g_moved & ~in_disk
+        edge = g_edge & ~in_disk & ~moved
+        band = (d2 <= (m.radius + GROW) ** 2) & ~in_disk & ~moved & ~edge & ~g_rest
         frac = in_disk | band
         moving = moved | edge | frac
         touched |= moving
@@ -157,22 +181,42 @@ def map_back(points: np.ndarray, motions: list[Motion]) -> tuple[np.ndarray, np.
         return pts.copy(), np.ones(len(pts), dtype=bool)
     lo, hi = np.floor(pts.min(axis=0)) - GROW - 2, np.ceil(pts.max(axis=0)) + GROW + 2
     box = Box(int(lo[0]), int(lo[1]), int(hi[0]) + 1, int(hi[1]) + 1)
-    src, touched = _map_back_grid(pts, eff, [_Grids.of(m, box) for m in eff], box)
+    src, touched = _map_back_grid(pts, eff, [_Grids.of(m, box) for m in eff])
     return src, ~touched
 
 
-def bilinear(image: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """Sample (h, w, C) float32 at points (M, 2) (x, y in the window's pixels), clamped at its border: (M, C)."""
-    h, w = image.shape[:2]
+Corners = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
+
+def corners(shape: tuple[int, int], pts: np.ndarray) -> Corners:
+    """The bilinear neighbours and weights of points (M, 2) (x, y) in an (h, w) window, clamped at its border:
+    (y0, x0, y1, x1, fx (M, 1), fy (M, 1))."""
+    h, w = shape
     x = np.clip(pts[:, 0], 0.0, w - 1.0)
     y = np.clip(pts[:, 1], 0.0, h - 1.0)
     x0 = np.minimum(np.floor(x).astype(np.intp), max(w - 2, 0))
     y0 = np.minimum(np.floor(y).astype(np.intp), max(h - 2, 0))
     x1, y1 = np.minimum(x0 + 1, w - 1), np.minimum(y0 + 1, h - 1)
     fx, fy = (x - x0).astype(np.float32)[:, None], (y - y0).astype(np.float32)[:, None]
-    top = image[y0, x0] * (1 - fx) + image[y0, x1] * fx
-    bottom = image[y1, x0] * (1 - fx) + image[y1, x1] * fx
-    return top * (1 - fy) + bottom * fy
+    return y0, x0, y1, x1, fx, fy
+
+
+def gather(image: np.ndarray, c: Corners, k: np.ndarray | None = None) -> np.ndarray:
+    """Bilinear samples (M, C) of (h, w, C) float32 at the points of ``c`` (only those of index ``k``)."""
+    y0, x0, y1, x1, fx, fy = c if k is None else (v[k] for v in c)
+    w = image.shape[1]
+    flat = image.reshape(-1, image.shape[2])
+    r0, r1 = y0 * w, y1 * w
+    a, b = np.take(flat, r0 + x0, axis=0), np.take(flat, r0 + x1, axis=0)
+    top = a + (b - a) * fx
+    a, b = np.take(flat, r1 + x0, axis=0), np.take(flat, r1 + x1, axis=0)
+    bottom = a + (b - a) * fx
+    return top + (bottom - top) * fy
+
+
+def bilinear(image: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Sample (h, w, C) float32 at points (M, 2) (x, y in the window's pixels), clamped at its border: (M, C)."""
+    return gather(image, corners(image.shape[:2], pts))
 
 
 # ---------------------------------------------------------------------------------------------- rendering
@@ -180,10 +224,12 @@ def bilinear(image: np.ndarray, pts: np.ndarray) -> np.ndarray:
 
 def render_patch(
     document, figure: BaseGeometry | None = None, motions: list[Motion] | None = None, *,
-    antialias: bool = False, background: str = "auto",
+    antialias: bool = False, background: str = "auto", out: np.ndarray | None = None,
 ) -> Patch | None:
     """The changed window of the picture of ``figure`` reached through ``motions`` (default: the document's
-    current figure and applied rotations); None when nothing changed (no rotation, or rotations that cancel)."""
+    current figure and applied rotations); None when nothing changed (no rotation, or rotations that cancel).
+    With ``out``, a full-size copy of the native pixels, the window is drawn into it (the patch's pixels are a
+    view of it) instead of into a copy of its own."""
     check_background(background)
     figure = document.figure if figure is None else figure
     motions = document_motions(document) if motions is None else motions
@@ -196,25 +242,20 @@ def render_patch(
         box = box.union(Box.around(m.bounds(), GROW + 1, (w, h)))
     if box.empty:
         return None
-    region = np.zeros((box.height, box.width), dtype=bool)
-    yy, xx = np.ogrid[box.y0 : box.y1, box.x0 : box.x1]
-    for m in eff:
-        region |= fill_polygons(m.moved, box) | fill_polygons(m.moving, box)
-        region |= (xx - m.centre[0]) ** 2 + (yy - m.centre[1]) ** 2 <= m.radius**2
-    region = grow(region, GROW)
+    region = changed_region([([m.moved, m.moving], m.centre, m.radius) for m in eff], box)
     native = base_pixels(document, antialias)
     kind, fg, bg = source_kind(document, native)
-    grids = [_Grids.of(m, box) for m in eff]
-    patch = np.array(native.array[box.slices], copy=True)
+    patch = np.array(native.array[box.slices], copy=True) if out is None else out[box.slices]
     mode = native.mode
     if kind == "binary":
-        _binary_patch(patch, figure, box, region, eff, grids, (w, h), antialias, fg, bg)
+        _binary_patch(patch, figure, box, region, eff, [_Exact(m) for m in eff], (w, h), antialias, fg, bg)
         if mode == "1" and antialias:
             mode = "L"
     else:
+        grids = [_Grids.of(m, box) for m in eff]
         rows, cols = np.nonzero(region)
         pts = np.column_stack([cols + box.x0, rows + box.y0]).astype(float)
-        src, touched = _map_back_grid(pts, eff, grids, box)
+        src, touched = _map_back_grid(pts, eff, grids)
         _colour_patch(
             document, patch, native, figure, box, (rows, cols), src, touched, grids[-1].rest, antialias, background
         )
@@ -223,29 +264,34 @@ def render_patch(
 
 def _binary_patch(patch, figure, box, region, motions, grids, size, antialias, fg, bg) -> None:
     """Draw the figure's value at the region's pixel centres in the closed figure, the background's elsewhere;
-    centres on the outline that no rotation moved keep their value (only those are mapped back)."""
+    centres on the outline that no rotation moved keep their value (only those are mapped back). Works on
+    whole (h, w) masks of the box; floating point only along the outline when antialiased."""
     w, h = size
     inside = figure_raster(figure, (h, w), box)
-    rows, cols = np.nonzero(region)
-    value = inside[rows, cols].astype(np.float64)
-    # candidates for "on the outline": figure pixels next to a pixel outside it
-    edge = inside & ~ndimage.binary_erosion(inside, border_value=1)
-    k = np.flatnonzero(edge[rows, cols])
-    keep = np.zeros(len(rows), dtype=bool)
-    if k.size:
-        pts = np.column_stack([cols[k] + box.x0, rows[k] + box.y0]).astype(float)
-        _, touched = _map_back_grid(pts, motions, grids, box, source_points=False)
-        k = k[~touched]
+    # candidates for "on the outline": figure pixels next to a pixel outside it, in the region
+    edge = inside & ~erode_cross(inside) & region
+    write = region.copy()
+    rows, cols = np.nonzero(edge)
+    if rows.size:
+        pts = np.column_stack([cols + box.x0, rows + box.y0]).astype(float)
+        _, touched = _map_back_grid(pts, motions, grids, source_points=False)
+        k = np.flatnonzero(~touched)
         strict = shapely.contains_xy(figure, cols[k] + float(box.x0), rows[k] + float(box.y0))
-        keep[k[~strict]] = True  # strictly inside gets the figure's value anyway
-    if antialias:
-        value = coverage(figure, (h, w), inside, box)[rows, cols]
+        write[rows[k[~strict]], cols[k[~strict]]] = False  # strictly inside gets the figure's value anyway
     flat = patch.reshape(patch.shape[0], patch.shape[1], -1)
-    fgv, bgv = np.asarray(fg, np.float64), np.asarray(bg, np.float64)
+    fgv, bgv = np.asarray(fg).astype(patch.dtype), np.asarray(bg).astype(patch.dtype)
+    for c in range(flat.shape[2]):
+        channel = flat[..., c]
+        np.copyto(channel, np.where(inside, fgv[c], bgv[c]), where=write)
+    if not antialias:
+        return
+    cov = coverage(figure, (h, w), inside, box)
+    soft = write & (cov > 0.0) & (cov < 1.0)
+    rows, cols = np.nonzero(soft)
+    value = cov[rows, cols][:, None]
     full = 65535 if patch.dtype == np.uint16 else 255
-    new = np.clip(bgv[None, :] * (1.0 - value[:, None]) + fgv[None, :] * value[:, None] + 0.5, 0, full)
-    old = flat[rows, cols]
-    flat[rows, cols] = np.where(keep[:, None], old, new.astype(patch.dtype))
+    blend = bgv[None, :].astype(np.float64) * (1.0 - value) + fgv[None, :].astype(np.float64) * value
+    flat[rows, cols] = np.clip(blend + 0.5, 0, full).astype(patch.dtype)
 
 
 def _colour_patch(document, patch, native, figure, box, where, src, touched, rest, antialias, background) -> None:
@@ -279,19 +325,35 @@ def _colour_patch(document, patch, native, figure, box, where, src, touched, res
     t = np.flatnonzero(touched)
     if not t.size:
         return
-    under = np.where(stays[t, None], pm[orow[t], ocol[t]], fill[orow[t], ocol[t]])
-    s = src[t] - (outer.x0, outer.y0)
-    c = pm.shape[2]
-    sampled = bilinear(np.concatenate([pm, fill, matte[..., None]], axis=2), s)  # one gather for all three
-    alpha = sampled[:, 2 * c]
-    layer = sampled[:, :c] - (1.0 - alpha)[:, None] * sampled[:, c : 2 * c]  # the object's own share: alpha F
-    if antialias:  # the exact outline's coverage limits the opacity along the new outline
-        cov = coverage(figure, (size[1], size[0]), None, box)[rows[t], cols[t]].astype(np.float32)
+    c = corners(pm.shape[:2], src[t] - (outer.x0, outer.y0))
+    out = np.empty((len(t), pm.shape[2]), np.float32)
+    soft = np.arange(len(t))
+    if not antialias:  # samples whose four neighbours are opaque object: the object's own colour, nothing under
+        solid = matte >= 1.0
+        y0, x0, y1, x1 = c[:4]
+        opaque = solid[y0, x0] & solid[y0, x1] & solid[y1, x0] & solid[y1, x1]
+        out[opaque] = gather(pm, c, np.flatnonzero(opaque))
+        soft = np.flatnonzero(~opaque)
+    if soft.size:
+        out[soft] = _composite(pm, fill, matte, c, soft, stays[t[soft]], orow[t[soft]], ocol[t[soft]],
+                               None if not antialias else (figure, size, box, rows[t], cols[t]))
+    flat[rows[t], cols[t]] = _to_native(out, ai, full, patch.dtype)
+
+
+def _composite(pm, fill, matte, c, k, stays, orow, ocol, exact) -> np.ndarray:
+    """The moved object's colour and matte sampled at the points ``k`` of ``c``, composited (premultiplied) over
+    what lies under them: the source where it stays, the background fill elsewhere. With ``exact`` (figure,
+    size, box, rows, cols), the exact outline's coverage limits the opacity along the new outline."""
+    under = np.where(stays[:, None], pm[orow, ocol], fill[orow, ocol])
+    alpha = gather(matte[..., None], c, k)[:, 0]
+    layer = gather(pm, c, k) - (1.0 - alpha)[:, None] * gather(fill, c, k)  # the object's own share: alpha F
+    if exact is not None:
+        figure, size, box, rows, cols = exact
+        cov = coverage(figure, (size[1], size[0]), None, box)[rows[k], cols[k]].astype(np.float32)
         lower = np.minimum(alpha, cov)
         layer *= np.divide(lower, alpha, out=np.zeros_like(alpha), where=alpha > 1e-6)[:, None]
         alpha = lower
-    out = layer + (1.0 - alpha)[:, None] * under
-    flat[rows[t], cols[t]] = _to_native(out, ai, full, patch.dtype)
+    return layer + (1.0 - alpha)[:, None] * under
 
 
 def _to_native(values: np.ndarray, ai: int | None, full: float, dtype) -> np.ndarray:
@@ -303,12 +365,9 @@ def _to_native(values: np.ndarray, ai: int | None, full: float, dtype) -> np.nda
 def render_native(document, *, antialias: bool = False, background: str = "auto") -> NativePixels:
     """The document's current picture in the source's own mode (see :mod:`medialedit.core.raster.pixels`)."""
     native = base_pixels(document, antialias)
-    patch = render_patch(document, antialias=antialias, background=background)
     out = np.array(native.array, copy=True)
-    if patch is None:
-        return NativePixels(out, native.mode)
-    out[patch.box.slices] = patch.pixels
-    return NativePixels(out, patch.mode)
+    patch = render_patch(document, antialias=antialias, background=background, out=out)
+    return NativePixels(out, native.mode if patch is None else patch.mode)
 
 
 def _base_rgba(document, antialias: bool) -> np.ndarray:

@@ -11,12 +11,12 @@ from medialedit.core.raster.image import (
     MAX_PIXELS,
     MaskError,
     MaskOptions,
-    SourceImage,
     clean_specks,
     figure_mask,
     read_image,
 )
 from medialedit.core.raster.matte import border_colour, border_is_plain
+from medialedit.core.raster.source import SourceImage
 
 __all__ = [
     "MAX_PIXELS",

@@ -25,12 +25,20 @@ import os
 import struct
 import warnings
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy import ndimage
 
 from medialedit.core.errors import ImageError
+from medialedit.core.files import check_regular_file
+from medialedit.core.raster.source import SourceImage, from_pixels
+
+if TYPE_CHECKING:
+    from PIL import Image
+
+    from medialedit.core.raster.objects import ObjectReport
 
 #: Default limit on width x height, in pixels.
 MAX_PIXELS = 64_000_000
@@ -40,129 +48,219 @@ ALPHA_THRESHOLD = 0.5
 _EIGHT = np.ones((3, 3), dtype=bool)
 
 
-@dataclass(frozen=True)
-class SourceImage:
-    """A decoded image (first frame of an animation).
+class MaskError(ImageError):
+    """The mask of an image is unusable: empty, full, or the alpha channel carries nothing.
 
-    Attributes
+    Parameters
     ----------
-    rgba : ndarray (H, W, 4) uint8
-        The picture with straight alpha, as rendering samples it.
-    values : ndarray (H, W) or (H, W, 3) float64
-        Grey or colour values in [0, 1] at the file's native precision (16-bit files keep 16 bits), as
-        masking uses them; (H, W) for a grey image (also an RGB file whose three channels are equal).
-    path : str or None
-        Where it was read from.
-    mode : str
-        The file's PIL mode ("L", "RGB", "P", "I;16", "CMYK", ...).
-    has_alpha : bool
-        The image has an alpha channel that is not opaque everywhere.
+    finding : str
+        What was found ("the alpha channel is empty").
+    options : tuple of str
+        The mask options that can help, as command-line flags ("--ignore-alpha"); the message advises them.
     """
 
-    rgba: np.ndarray = field(repr=False)
-    values: np.ndarray = field(repr=False)
-    path: str | None = None
-    mode: str = "RGBA"
-    has_alpha: bool = False
-
-    @property
-    def width(self) -> int:
-        return int(self.rgba.shape[1])
-
-    @property
-    def height(self) -> int:
-        return int(self.rgba.shape[0])
-
-    @property
-    def is_colour(self) -> bool:
-        return self.values.ndim == 3
-
-    @property
-    def alpha(self) -> np.ndarray:
-        """The alpha channel (H, W) in [0, 1]."""
-        return self.rgba[..., 3].astype(np.float64) / 255.0
-
-    @classmethod
-    def from_array(cls, array: np.ndarray, path: str | None = None) -> SourceImage:
-        """An image from an array: (H, W) bool, uint8, uint16 or float in [0, 1] (grey), or (H, W, 3|4)
-        uint8 (RGB or RGBA). Raises :class:`ImageError` for other shapes or types."""
-        arr = np.asarray(array)
-        if arr.ndim == 2:
-            if arr.dtype == bool:
-                values = arr.astype(np.float64)
-            elif arr.dtype == np.uint8:
-                values = arr / 255.0
-            elif arr.dtype == np.uint16:
-                values = arr / 65535.0
-            elif np.issubdtype(arr.dtype, np.floating):
-                values = np.clip(arr.astype(np.float64), 0.0, 1.0)
-            else:
-                raise ImageError(f"unsupported grey array type {arr.dtype}")
-            grey = np.round(values * 255.0).astype(np.uint8)
-            rgba = np.dstack([grey, grey, grey, np.full_like(grey, 255)])
-            return cls(rgba=rgba, values=values, path=path, mode="L", has_alpha=False)
-        if arr.ndim == 3 and arr.shape[2] in (3, 4) and arr.dtype == np.uint8:
-            rgba = arr if arr.shape[2] == 4 else np.dstack([arr, np.full(arr.shape[:2], 255, np.uint8)])
-            return _from_rgba(np.ascontiguousarray(rgba), path, "RGBA" if arr.shape[2] == 4 else "RGB")
-        raise ImageError(f"unsupported image array of shape {arr.shape} and type {arr.dtype}")
+    def __init__(self, finding: str, options: tuple[str, ...]) -> None:
+        if options == ("--ignore-alpha",):
+            advice = "use --ignore-alpha"
+        else:
+            advice = "try " + " or ".join(f"a {o}" if o == "--threshold" else o for o in options)
+        super().__init__(f"{finding}; {advice}")
+        self.finding = finding
+        self.options = options
 
 
 @dataclass(frozen=True)
 class MaskOptions:
-    """The keyword arguments of :func:`figure_mask`, kept together (for example in a session)."""
+    """The keyword arguments of :func:`figure_mask`, kept together (for example in a session).
+
+    Parameters
+    ----------
+    threshold : float or None, default None
+        The threshold in [0, 1] on the grey value, the colour distance or the alpha; None: Otsu's (or 0.5 on
+        alpha).
+    invert : bool, default False
+        Swap figure and background.
+    min_speck : int, default 0
+        Remove figure specks and fill pinholes of fewer pixels than this.
+    ignore_alpha : bool, default False
+        Mask the grey or colour values even when the image has an alpha channel.
+    pick : (float, float) or None, default None
+        Keep only the object (8-connected component) holding this point (x, y), or nearest to it (see
+        :mod:`medialedit.core.raster.objects`); None: every component.
+    """
 
     threshold: float | None = None
     invert: bool = False
     min_speck: int = 0
+    ignore_alpha: bool = False
+    pick: tuple[float, float] | None = None
+
+    def apply_report(self, image: SourceImage) -> tuple[np.ndarray, ObjectReport]:
+        """The figure mask of ``image`` with these options, and what object selection did.
+
+        Parameters
+        ----------
+        image : SourceImage
+            The decoded image.
+
+        Returns
+        -------
+        mask : ndarray (H, W) bool
+            As :meth:`apply` gives it.
+        report : ObjectReport
+            The :class:`~medialedit.core.raster.objects.ObjectReport` of the specks left out and the object
+            picked.
+
+        Raises
+        ------
+        ImageError
+            As :func:`figure_mask` does, and when no object is left after selection.
+        """
+        from medialedit.core.raster.objects import select_objects
+
+        raw = figure_mask(image, threshold=self.threshold, invert=self.invert, ignore_alpha=self.ignore_alpha)
+        mask, report = select_objects(raw, min_speck=self.min_speck, pick=self.pick)
+        if self.min_speck > 0:
+            mask = clean_specks(mask, self.min_speck)  # the specks are gone already: this fills the pinholes
+        return mask, report
 
     def apply(self, image: SourceImage) -> np.ndarray:
-        """``figure_mask(image, **options)``."""
-        return figure_mask(image, threshold=self.threshold, invert=self.invert, min_speck=self.min_speck)
+        """The figure mask of ``image`` with these options: ``figure_mask(image, **options)``.
 
-    def to_dict(self) -> dict:
-        return {"threshold": self.threshold, "invert": self.invert, "min_speck": self.min_speck}
+        Parameters
+        ----------
+        image : SourceImage
+            The decoded image.
+
+        Returns
+        -------
+        ndarray (H, W) bool
+            True = figure.
+
+        Raises
+        ------
+        ImageError
+            As :func:`figure_mask` does.
+        """
+        if self.pick is not None:
+            return self.apply_report(image)[0]
+        return figure_mask(
+            image,
+            threshold=self.threshold,
+            invert=self.invert,
+            min_speck=self.min_speck,
+            ignore_alpha=self.ignore_alpha,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The options as a JSON-ready dict (the form :meth:`from_dict` reads and sessions store).
+
+        Returns
+        -------
+        dict
+            ``{"threshold": float or None, "invert": bool, "min_speck": int, "ignore_alpha": bool}``, and
+            ``"pick": [x, y]`` when an object is picked.
+        """
+        out: dict[str, Any] = {
+            "threshold": self.threshold,
+            "invert": self.invert,
+            "min_speck": self.min_speck,
+            "ignore_alpha": self.ignore_alpha,
+        }
+        if self.pick is not None:
+            out["pick"] = [float(self.pick[0]), float(self.pick[1])]
+        return out
 
     @classmethod
-    def from_dict(cls, data: dict) -> MaskOptions:
-        """From :meth:`to_dict`'s form; raises :class:`ImageError` on bad values."""
+    def from_dict(cls, data: dict[str, Any]) -> MaskOptions:
+        """The options from :meth:`to_dict`'s form; missing keys take their defaults.
+
+        Parameters
+        ----------
+        data : dict
+            Keys among "threshold", "invert", "min_speck" and "ignore_alpha".
+
+        Returns
+        -------
+        MaskOptions
+            The options, checked as :func:`figure_mask` checks them.
+
+        Raises
+        ------
+        ImageError
+            On a value of the wrong type or out of range.
+        """
         try:
             threshold = data.get("threshold")
             invert = data.get("invert", False)
             min_speck = data.get("min_speck", 0)
+            ignore_alpha = data.get("ignore_alpha", False)
             if not isinstance(invert, bool) or isinstance(min_speck, bool) or isinstance(threshold, bool):
+                raise TypeError
+            if not isinstance(ignore_alpha, bool):
                 raise TypeError
             if isinstance(min_speck, float) and not min_speck.is_integer():
                 raise ValueError
+            pick = _pick_point(data.get("pick"))
             opts = cls(
                 threshold=None if threshold is None else float(threshold),
                 invert=invert,
                 min_speck=int(min_speck),
+                ignore_alpha=ignore_alpha,
+                pick=pick,
             )
         except (TypeError, ValueError, AttributeError, OverflowError):
             raise ImageError(
-                "bad mask options (threshold in [0, 1] or null, invert true/false, min_speck >= 0)"
+                "bad mask options (threshold in [0, 1] or null, invert and ignore_alpha true/false, "
+                "min_speck >= 0, pick [x, y] or null)"
             ) from None
         _check_options(opts.threshold, opts.min_speck)
         return opts
+
+
+def _pick_point(value: Any) -> tuple[float, float] | None:
+    """A session's ``"pick"``: None, or two finite numbers (raises TypeError / ValueError otherwise)."""
+    if value is None:
+        return None
+    if not isinstance(value, list | tuple) or len(value) != 2 or any(isinstance(v, bool) for v in value):
+        raise TypeError
+    x, y = float(value[0]), float(value[1])
+    if not (np.isfinite(x) and np.isfinite(y)):
+        raise ValueError
+    return (x, y)
 
 
 def read_image(path: str | os.PathLike, *, max_pixels: int | None = MAX_PIXELS) -> SourceImage:
     """Read PNG, JPEG, BMP, TIFF or GIF (the first frame) in any mode Pillow knows.
 
     Grey images keep their native precision (16-bit, 32-bit and float TIFF/PNG); Pillow decodes 16-bit
-    *colour* files at 8 bits per channel. JPEG and TIFF orientation tags are applied.
+    *colour* files at 8 bits per channel. JPEG and TIFF orientation tags are applied. In a float image, NaN
+    marks a missing pixel: it takes the background's value (the median of the finite border pixels).
 
-    The size in the file's header is checked against ``max_pixels`` (width x height; ``None``: no limit)
-    before any pixel is decoded. Raises :class:`ImageError` for a missing, unreadable, truncated or
-    non-image file, or one above the limit.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The image file.
+    max_pixels : int or None, default MAX_PIXELS
+        The limit on width x height, checked on the size in the file's header before any pixel is decoded;
+        None: no limit.
+
+    Returns
+    -------
+    SourceImage
+        The decoded first frame.
+
+    Raises
+    ------
+    ImageError
+        For a missing, unreadable, truncated or non-image file, one above the limit, anything but a regular
+        file (refused before it is opened: a FIFO would block), a symlink loop, or a float image with an
+        infinite value or with NaN everywhere.
     """
     from PIL import Image, ImageOps
 
     name = os.fspath(path)
-    if not os.path.exists(name):
-        raise ImageError(f"no such file: {name}")
-    if os.path.isdir(name):
-        raise ImageError(f"{name} is a folder, not an image")
+    check_regular_file(name, ImageError, what="an image")
     limit = None if max_pixels is None else int(max_pixels)
     if limit is not None and limit <= 0:
         raise ImageError(f"the pixel limit must be positive, not {max_pixels}")
@@ -187,14 +285,14 @@ def read_image(path: str | os.PathLike, *, max_pixels: int | None = MAX_PIXELS) 
                 mode = im.mode
                 im.seek(0)
                 im.load()
-                im = ImageOps.exif_transpose(im) if im.format in ("JPEG", "TIFF", "MPO") else im
-                return _decode(im, name, mode)
+                frame = ImageOps.exif_transpose(im) if im.format in ("JPEG", "TIFF", "MPO") else im
+                return _decode(frame, name, mode)
     except ImageError:
         raise
     except (Image.DecompressionBombError, Image.DecompressionBombWarning):
         raise ImageError(f"{name}: the image is larger than the pixel limit (a decompression bomb?)") from None
     except Image.UnidentifiedImageError:
-        raise ImageError(f"{name}: not an image file Pillow can read") from None
+        raise ImageError(f"{name}: not an image file medialedit can read (PNG, JPEG, BMP, TIFF, GIF, WebP)") from None
     except MemoryError:
         raise ImageError(f"{name}: not enough memory to decode the image") from None
     except (OSError, SyntaxError, ValueError, EOFError, IndexError, KeyError, TypeError, ZeroDivisionError,
@@ -205,10 +303,11 @@ def read_image(path: str | os.PathLike, *, max_pixels: int | None = MAX_PIXELS) 
         Image.MAX_IMAGE_PIXELS = saved_bomb_limit
 
 
-def _decode(im, path: str, mode: str) -> SourceImage:
-    """A loaded PIL image as a SourceImage, keeping 16-bit precision in ``values``."""
+def _decode(im: Image.Image, path: str, mode: str) -> SourceImage:
+    """A loaded PIL image as a SourceImage, keeping 16-bit precision in ``values`` (8-bit files are kept as
+    decoded: grey (H, W), RGB (H, W, 3) or RGBA (H, W, 4))."""
     if mode in ("I", "F") or mode.startswith("I;16"):
-        raw = np.asarray(im).astype(np.float64)
+        raw = _finite_values(np.asarray(im).astype(np.float64), path)
         lo, hi = float(raw.min()), float(raw.max())
         if mode.startswith("I;16") and lo >= 0:
             values = raw / 65535.0
@@ -217,82 +316,206 @@ def _decode(im, path: str, mode: str) -> SourceImage:
         elif mode == "F" and lo >= 0 and hi <= 1:
             values = raw
         else:  # signed or unbounded data: stretch to [0, 1]
-            values = (raw - lo) / (hi - lo) if hi > lo else np.zeros_like(raw)
+            # halved first, so that values near the float range do not overflow
+            values = (raw * 0.5 - lo * 0.5) / (hi * 0.5 - lo * 0.5) if hi > lo else np.zeros_like(raw)
         grey = np.round(values * 255.0).astype(np.uint8)
-        rgba = np.dstack([grey, grey, grey, np.full_like(grey, 255)])
-        return SourceImage(rgba=rgba, values=values, path=path, mode=mode, has_alpha=False)
+        return SourceImage(pixels=grey, values=values, path=path, mode=mode, has_alpha=False)
     if mode == "1":
-        values = np.asarray(im, dtype=bool).astype(np.float64)
-        grey = (values * 255).astype(np.uint8)
-        rgba = np.dstack([grey, grey, grey, np.full_like(grey, 255)])
-        return SourceImage(rgba=rgba, values=values, path=path, mode=mode, has_alpha=False)
+        grey = np.asarray(im, dtype=bool).view(np.uint8) * np.uint8(255)
+        return SourceImage(pixels=grey, path=path, mode=mode, has_alpha=False)
     if mode == "L":
-        grey = np.asarray(im, dtype=np.uint8)
-        rgba = np.dstack([grey, grey, grey, np.full_like(grey, 255)])
-        return SourceImage(rgba=rgba, values=grey / 255.0, path=path, mode=mode, has_alpha=False)
+        return SourceImage(pixels=np.asarray(im, dtype=np.uint8), path=path, mode=mode, has_alpha=False)
+    if mode == "RGB" and im.mode == "RGB":
+        return from_pixels(np.ascontiguousarray(np.asarray(im, dtype=np.uint8)), path, mode)
     rgba = np.asarray(im.convert("RGBA"), dtype=np.uint8)
-    return _from_rgba(np.ascontiguousarray(rgba), path, mode)
+    return from_pixels(np.ascontiguousarray(rgba), path, mode)
 
 
-def _from_rgba(rgba: np.ndarray, path: str | None, mode: str) -> SourceImage:
-    rgb = rgba[..., :3]
-    has_alpha = bool((rgba[..., 3] != 255).any())
-    if (rgb[..., 0] == rgb[..., 1]).all() and (rgb[..., 1] == rgb[..., 2]).all():
-        values = rgb[..., 0] / 255.0  # a grey picture stored as colour (or a grey palette)
-    else:
-        values = rgb / 255.0
-    return SourceImage(rgba=rgba, values=values, path=path, mode=mode, has_alpha=has_alpha)
+def _finite_values(raw: np.ndarray, path: str) -> np.ndarray:
+    """Float pixel values with NaN (a missing value) replaced by the background's value, the median of the
+    finite border pixels; raises :class:`ImageError` for an infinite value or when every pixel is NaN."""
+    infinite = int(np.count_nonzero(np.isinf(raw)))
+    if infinite:
+        raise ImageError(
+            f"{path}: {infinite} pixel(s) hold an infinite value; only finite values (or NaN for missing) "
+            "can be masked"
+        )
+    missing = np.isnan(raw)
+    if not missing.any():
+        return raw
+    if missing.all():
+        raise ImageError(f"{path}: every pixel is NaN (missing): nothing to mask")
+    border = _border(raw)
+    border = border[~np.isnan(border)]
+    out = raw.copy()
+    out[missing] = float(np.median(border if border.size else raw[~missing]))
+    return out
 
 
 def figure_mask(
-    image: SourceImage, *, threshold: float | None = None, invert: bool = False, min_speck: int = 0
+    image: SourceImage,
+    *,
+    threshold: float | None = None,
+    invert: bool = False,
+    min_speck: int = 0,
+    ignore_alpha: bool = False,
 ) -> np.ndarray:
-    """The figure mask (H, W) bool of an image, True = figure, by the rules in this module's docstring.
+    """The figure mask of an image, True = figure, by the rules in this module's docstring.
 
-    Raises :class:`ImageError` for a bad threshold or speck size, a uniform image, and when the mask is
-    empty or covers the whole image.
+    Parameters
+    ----------
+    image : SourceImage
+        The decoded image.
+    threshold : float or None, default None
+        The threshold in [0, 1] on the grey value, the colour distance or the alpha; None: Otsu's threshold
+        (:data:`ALPHA_THRESHOLD` on alpha).
+    invert : bool, default False
+        Swap figure and background.
+    min_speck : int, default 0
+        When positive, remove figure specks and fill pinholes of fewer pixels (see :func:`clean_specks`).
+    ignore_alpha : bool, default False
+        Mask the grey or colour values even when the image has an alpha channel.
+
+    Returns
+    -------
+    ndarray (H, W) bool
+        True = figure.
+
+    Raises
+    ------
+    ImageError
+        For a bad threshold or speck size, a uniform image, and when the mask is empty or covers the whole
+        image (a :class:`MaskError`, also when the alpha channel is the same everywhere, 0 for example, so
+        that only the colours can tell the figure).
     """
     _check_options(threshold, min_speck)
-    if image.has_alpha:
-        mask = image.alpha >= (ALPHA_THRESHOLD if threshold is None else threshold)
+    if image.has_alpha and not ignore_alpha:
+        mask = _alpha_mask(image.pixels[..., 3], threshold)
     elif image.is_colour:
-        colour = image.values
-        distance = _colour_distance(colour, np.median(_border(colour), axis=0))
-        mask = distance > _threshold(distance, threshold)
+        mask = _colour_mask(image, threshold)
     else:
-        grey = image.values
-        bright = grey > _threshold(grey, threshold)
-        # The figure is the side that does not cover most of the border.
-        mask = bright if np.count_nonzero(_border(bright)) * 2 <= _border(bright).size else ~bright
+        mask = _grey_mask(image, threshold)
     if invert:
         mask = ~mask
     if min_speck > 0:
         mask = clean_specks(mask, min_speck)
     count = int(np.count_nonzero(mask))
     if count == 0:
-        raise ImageError("no figure: the mask is empty (try --invert or a --threshold)")
+        raise MaskError("no figure: the mask is empty", ("--invert", "--threshold"))
     if count == mask.size:
-        raise ImageError("the mask covers the whole image: no background (try --invert or a --threshold)")
+        raise MaskError("the mask covers the whole image: no background", ("--invert", "--threshold"))
     return mask
 
 
-def _colour_distance(colour: np.ndarray, background: np.ndarray) -> np.ndarray:
-    """Euclidean distance (H, W) of each colour from ``background``, scaled to [0, 1]; computed in bands of
-    rows so that the temporaries stay small on large images."""
-    h, w = colour.shape[:2]
+def _alpha_mask(alpha: np.ndarray, threshold: float | None) -> np.ndarray:
+    """Where the (H, W) uint8 alpha / 255 is at least the threshold (:data:`ALPHA_THRESHOLD` by default)."""
+    lo, hi = int(alpha.min()), int(alpha.max())
+    if lo == hi:
+        found = "empty (0 everywhere)" if hi == 0 else f"uniform ({hi} everywhere)"
+        raise MaskError(f"the alpha channel is {found}", ("--ignore-alpha",))
+    t = ALPHA_THRESHOLD if threshold is None else threshold
+    return _at_least(alpha, _LEVELS >= t)
+
+
+def _grey_mask(image: SourceImage, threshold: float | None) -> np.ndarray:
+    """The side of the grey threshold that does not cover most of the border."""
+    if image.eight_bit:  # the values are level / 255: threshold the 256 levels, compare the uint8 pixels
+        grey = image.levels
+        counts = _level_counts(grey)
+        if threshold is None and np.count_nonzero(counts) < 2:
+            raise ImageError("the image is uniform: nothing to tell figure from background")
+        present = np.flatnonzero(counts)
+        t = float(threshold) if threshold is not None else _otsu(_LEVELS[present], counts[present])
+        bright = _at_least(grey, _LEVELS > t)
+    else:
+        grey = image.values
+        bright = grey > _threshold(grey, threshold)
+    # The figure is the side that does not cover most of the border.
+    return bright if np.count_nonzero(_border(bright)) * 2 <= _border(bright).size else ~bright
+
+
+def _colour_mask(image: SourceImage, threshold: float | None) -> np.ndarray:
+    """What is far from the border's median colour (the distance thresholded by Otsu's method)."""
+    distance = _colour_distance(image.levels, np.median(image.border_values(), axis=0))
+    return distance > _threshold(distance, threshold)
+
+
+#: The values of the 256 levels of an 8-bit channel, as ``level / 255`` gives them.
+_LEVELS = np.arange(256) / 255.0
+
+
+def _at_least(pixels: np.ndarray, accept: np.ndarray) -> np.ndarray:
+    """(H, W) bool: where uint8 ``pixels`` hold a level that ``accept`` (256,) bool, a monotone step (False
+    then True), accepts; one comparison instead of a table look-up."""
+    if not accept.any():
+        return np.zeros(pixels.shape, dtype=bool)
+    return pixels >= np.uint8(np.argmax(accept))
+
+
+def _level_counts(pixels: np.ndarray) -> np.ndarray:
+    """How many pixels hold each of the 256 levels of (H, W) uint8 ``pixels``: (256,) int64, by Pillow's
+    histogram (one C pass) of bands of rows, each shared with Pillow or copied contiguous if strided."""
+    from PIL import Image
+
+    counts = np.zeros(256, dtype=np.int64)
+    step = pixels.shape[0] if pixels.flags.c_contiguous else max(1, (1 << 22) // max(1, pixels.shape[1]))
+    for r in range(0, pixels.shape[0], step):
+        band = np.ascontiguousarray(pixels[r : r + step])
+        image = Image.frombuffer("L", band.shape[::-1], band, "raw", "L", 0, 1)
+        counts += np.asarray(image.histogram(), dtype=np.int64)
+    return counts
+
+
+def _otsu(values: np.ndarray, counts: np.ndarray | None = None) -> float:
+    """Otsu's threshold of ``values`` (weighted by ``counts`` when given) on 256 bins between their minimum and
+    maximum: the centre of the bin that best separates the two classes (as scikit-image's ``threshold_otsu``,
+    counts in float32 included, so that masks do not change)."""
+    hist, edges = np.histogram(values.ravel(), bins=256, weights=None if counts is None else counts.ravel())
+    centres = (edges[:-1] + edges[1:]) / 2.0
+    w = hist.astype(np.float32)
+    weight1 = np.cumsum(w)
+    weight2 = np.cumsum(w[::-1])[::-1]
+    mean1 = np.cumsum(w * centres) / weight1
+    mean2 = (np.cumsum((w * centres)[::-1]) / weight2[::-1])[::-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        variance = weight1[:-1] * weight2[1:] * (mean1[:-1] - mean2[1:]) ** 2
+    return float(centres[int(np.nanargmax(variance))])
+
+
+def _colour_distance(levels: np.ndarray, background: np.ndarray) -> np.ndarray:
+    """Euclidean distance (H, W) float64 of each colour of (H, W, 3) uint8 ``levels`` (value = level / 255)
+    from ``background``, scaled to [0, 1]; per-channel tables of squared differences, in bands of rows so that
+    the temporaries stay small on large images."""
+    h, w = levels.shape[:2]
+    tables = [(_LEVELS - float(background[c])) ** 2 for c in range(3)]
     out = np.empty((h, w), dtype=np.float64)
     step = max(1, (1 << 20) // max(1, w))
     for r in range(0, h, step):
-        d = colour[r : r + step] - background
-        np.einsum("ijk,ijk->ij", d, d, out=out[r : r + step])
+        band = levels[r : r + step]
+        o = out[r : r + step]
+        np.take(tables[0], band[..., 0], out=o)
+        o += tables[1][band[..., 1]]
+        o += tables[2][band[..., 2]]
     out /= 3.0
     return np.sqrt(out, out=out)
 
 
 def clean_specks(mask: np.ndarray, min_speck: int) -> np.ndarray:
-    """``mask`` without figure specks (8-connected components) of fewer than ``min_speck`` pixels and with
-    pinholes (4-connected background components not touching the border) of fewer than ``min_speck``
-    pixels filled."""
+    """Remove small figure specks from a mask and fill its small pinholes.
+
+    Parameters
+    ----------
+    mask : ndarray (H, W) bool
+        True = figure.
+    min_speck : int
+        Figure specks (8-connected components) and pinholes (4-connected background components not touching
+        the border) of fewer pixels than this go.
+
+    Returns
+    -------
+    ndarray (H, W) bool
+        A new mask; ``mask`` is not changed.
+    """
     out = np.array(mask, dtype=bool, copy=True)
     labels, n = ndimage.label(out, structure=_EIGHT)
     if n:
@@ -323,9 +546,7 @@ def _threshold(values: np.ndarray, threshold: float | None) -> float:
     lo, hi = float(values.min()), float(values.max())
     if hi <= lo:
         raise ImageError("the image is uniform: nothing to tell figure from background")
-    from skimage.filters import threshold_otsu
-
-    return float(threshold_otsu(values))
+    return _otsu(values)
 
 
 def _border(a: np.ndarray) -> np.ndarray:

@@ -18,7 +18,6 @@ the picture that changes, not the picture. Arrays are indexed [row, column]; x =
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage
 
 #: Width (px) of the band on each side of the mask's outline where the matte is estimated.
 EDGE_BAND = 2
@@ -42,10 +41,12 @@ def border_colour(array: np.ndarray) -> np.ndarray:
     return np.median(border_pixels(array).astype(np.float64), axis=0)
 
 
-def border_is_plain(values: np.ndarray) -> bool:
-    """Whether the border of ``values`` ((H, W) or (H, W, C) in [0, 1]) is one plain colour: at least
-    :data:`PLAIN_SHARE` of its pixels within :data:`PLAIN_TOLERANCE` (Euclidean / sqrt(C)) of its median."""
-    b = border_pixels(values).astype(np.float64)
+def border_is_plain(values) -> bool:
+    """Whether the border of ``values`` ((H, W) or (H, W, C) in [0, 1], or a SourceImage, whose border alone is
+    read) is one plain colour: at least :data:`PLAIN_SHARE` of its pixels within :data:`PLAIN_TOLERANCE`
+    (Euclidean / sqrt(C)) of its median."""
+    border = getattr(values, "border_values", None)
+    b = border() if border is not None else border_pixels(values).astype(np.float64)
     b = b.reshape(len(b), -1)
     d = np.sqrt(((b - np.median(b, axis=0)) ** 2).mean(axis=1))
     return bool(np.mean(d <= PLAIN_TOLERANCE) >= PLAIN_SHARE)
@@ -91,19 +92,19 @@ def estimate_matte(
     """
     y0, y1, x0, x1 = window
     if source.has_alpha if use_alpha is None else use_alpha:
-        return source.rgba[y0:y1, x0:x1, 3].astype(np.float32) / 255.0
+        return source.pixels[y0:y1, x0:x1, 3].astype(np.float32) / np.float32(255.0)
     m = np.asarray(mask[y0:y1, x0:x1], dtype=bool)
     out = m.astype(np.float32)
     if not m.any() or m.all():
         return out
-    inner = ndimage.binary_erosion(m, iterations=EDGE_BAND, border_value=1)
-    outer = ndimage.binary_dilation(m, iterations=EDGE_BAND)
+    inner = erode_cross(m, EDGE_BAND)
+    outer = ~erode_cross(~m, EDGE_BAND)  # the dilation: beyond the window is not object
     band = outer & ~inner
     if not band.any():
         return out
     if background is None:
-        background = np.median(border_pixels(source.values), axis=0)
-    d = background_distance(source.values[y0:y1, x0:x1], background)
+        background = np.median(source.border_values(), axis=0)
+    d = background_distance(source.values_window(y0, y1, x0, x1), background)
     if not source.is_colour and np.median(d[m]) < 0:
         d = -d  # a dark object on a light background: the object's side is positive
     lo, hi = _levels(d, m, inner, outer)
@@ -114,10 +115,26 @@ def estimate_matte(
     return out
 
 
+def erode_cross(mask: np.ndarray, iterations: int = 1, *, outside: bool = True) -> np.ndarray:
+    """``mask`` (h, w) bool eroded ``iterations`` times by the 3 x 3 cross, by shifted slices (as scipy's
+    ``binary_erosion`` with ``border_value=outside``: pixels beyond the array count as ``outside``)."""
+    out = np.array(mask, dtype=bool, copy=True)
+    for _ in range(iterations):
+        prev = out.copy()
+        out[1:] &= prev[:-1]
+        out[:-1] &= prev[1:]
+        out[:, 1:] &= prev[:, :-1]
+        out[:, :-1] &= prev[:, 1:]
+        if not outside:
+            out[0] = out[-1] = False
+            out[:, 0] = out[:, -1] = False
+    return out
+
+
 def _levels(d: np.ndarray, m: np.ndarray, inner: np.ndarray, outer: np.ndarray) -> tuple[float, float]:
     """(background level, object level): the median distance just outside the band and just inside it."""
-    far_out = ndimage.binary_dilation(outer, iterations=2) & ~outer
-    deep = inner & ~ndimage.binary_erosion(inner, iterations=2, border_value=1)
+    far_out = ~erode_cross(~outer, 2) & ~outer
+    deep = inner & ~erode_cross(inner, 2)
     lo = float(np.median(d[far_out])) if far_out.any() else float(np.median(d[~m]))
     hi = float(np.median(d[deep])) if deep.any() else float(np.median(d[m]))
     return lo, hi
@@ -129,5 +146,6 @@ __all__ = [
     "border_colour",
     "border_is_plain",
     "border_pixels",
+    "erode_cross",
     "estimate_matte",
 ]

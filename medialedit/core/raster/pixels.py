@@ -74,19 +74,19 @@ def native_mode(source) -> str:
 
 
 def native_pixels(source) -> NativePixels:
-    """The pixels of ``source`` (a SourceImage) in its own terms; views into ``source.rgba`` where possible."""
+    """The pixels of ``source`` (a SourceImage) in its own terms; views into ``source.pixels`` where possible."""
     mode = native_mode(source)
-    rgba = source.rgba
     if mode == "I;16":
         values = np.asarray(source.values, dtype=np.float64)
         return NativePixels(np.round(values * 65535.0).astype(np.uint16), mode)
+    pixels = source.pixels  # the decoded 8-bit array, (H, W), (H, W, 3) or (H, W, 4)
     if mode in ("1", "L"):
-        return NativePixels(np.ascontiguousarray(rgba[..., 0]), mode)
+        return NativePixels(pixels if pixels.ndim == 2 else np.ascontiguousarray(pixels[..., 0]), mode)
     if mode == "LA":
-        return NativePixels(np.ascontiguousarray(rgba[..., [0, 3]]), mode)
+        return NativePixels(np.ascontiguousarray(source.rgba[..., [0, 3]]), mode)
     if mode == "RGBA":
-        return NativePixels(rgba, mode)
-    return NativePixels(rgba[..., :3], mode)
+        return NativePixels(source.rgba, mode)
+    return NativePixels(pixels if pixels.ndim == 3 and pixels.shape[2] == 3 else pixels[..., :3], mode)
 
 
 def to_rgba(array: np.ndarray, mode: str) -> np.ndarray:

@@ -21,10 +21,11 @@ from medialedit.cli import main
 from medialedit.core.edit.document import EditDocument, Rotation
 from medialedit.core.output.fill import pull_push
 from medialedit.core.output.region import GROW, Box, changed_region, disk_structure, grow
-from medialedit.core.raster.image import MaskOptions, SourceImage
+from medialedit.core.raster.image import MaskOptions
 from medialedit.core.raster.matte import estimate_matte
 from medialedit.core.raster.objects import nearest_true, pick_object
 from medialedit.core.raster.pixels import native_pixels, to_rgba
+from medialedit.core.raster.source import SourceImage
 
 
 @settings(max_examples=40, deadline=None)
