@@ -18,6 +18,7 @@ import sys
 from collections.abc import Sequence
 
 from medialedit import __version__
+from medialedit._native import description as core_description
 from medialedit.core.errors import MedialEditError
 from medialedit.core.files import check_regular_file
 
@@ -46,7 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Bend objects in raster images at their joints. With no subcommand, "
         "opens the editor (on FILE, or on the bundled example).",
     )
-    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}, {core_description()}")
     subparsers = parser.add_subparsers(title="subcommands", metavar="SUBCOMMAND", parser_class=_Parser)
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
         if info.name.startswith("_"):

@@ -6,18 +6,25 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from medialedit import _native
+
 
 @dataclass(frozen=True)
 class Chains:
     """Pieces grouped into graph edges.
 
-    Attributes
+    Parameters
     ----------
-    node_vertex : (N,) Voronoi vertex of each graph node.
-    edge_nodes : (E, 2) node numbers (u, v) of each graph edge.
-    piece_order : (Q,) the pieces, edge after edge, each edge's pieces in order from u to v.
-    piece_flip : (Q,) bool, True when piece ``piece_order[i]`` runs from its end to its start along the edge.
-    edge_piece_offsets : (E + 1,) edge e's pieces are ``piece_order[edge_piece_offsets[e]:edge_piece_offsets[e+1]]``.
+    node_vertex : ndarray (N,) int
+        The Voronoi vertex of each graph node.
+    edge_nodes : ndarray (E, 2) int
+        The node numbers (u, v) of each graph edge.
+    piece_order : ndarray (Q,) int
+        The pieces, edge after edge, each edge's pieces in order from u to v.
+    piece_flip : ndarray (Q,) bool
+        True when piece ``piece_order[i]`` runs from its end to its start along the edge.
+    edge_piece_offsets : ndarray (E + 1,) int
+        Edge e's pieces are ``piece_order[edge_piece_offsets[e]:edge_piece_offsets[e+1]]``.
     """
 
     node_vertex: np.ndarray
@@ -28,7 +35,22 @@ class Chains:
 
 
 def incidence(n_vertices: int, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """CSR incidence of undirected edges a[i]-b[i]: edges at vertex w are ``items[start[w]:start[w+1]]``."""
+    """The CSR incidence of undirected edges a[i]-b[i].
+
+    Parameters
+    ----------
+    n_vertices : int
+        The number of vertices.
+    a, b : ndarray (m,) int
+        The ends of each edge.
+
+    Returns
+    -------
+    start : ndarray (n_vertices + 1,) int
+        The edges at vertex w are ``items[start[w]:start[w+1]]``.
+    items : ndarray (2 m,) int
+        Edge numbers (a loop edge appears twice at its vertex).
+    """
     ends = np.concatenate([a, b])
     ids = np.concatenate([np.arange(len(a)), np.arange(len(a))])
     order = np.argsort(ends, kind="stable")
@@ -41,7 +63,21 @@ def chains(n_vertices: int, pieces: np.ndarray) -> Chains:
 
     Graph nodes are the vertices of degree other than 2; a loop made only of degree-2 vertices (it cannot occur
     in the skeleton of a polygon, whose loops always meet a branch) gets one of its vertices as a node.
+
+    Parameters
+    ----------
+    n_vertices : int
+        The number of Voronoi vertices.
+    pieces : ndarray (Q, 2) int
+        The vertex numbers (start, end) of each piece.
+
+    Returns
+    -------
+    Chains
+        The graph's nodes and edges, and the pieces of each edge in order.
     """
+    if _native.core is not None:  # the same walk in C++ (the cross-check tests compare both)
+        return Chains(*_native.core.chains(n_vertices, pieces))
     a = pieces[:, 0]
     b = pieces[:, 1]
     deg = np.bincount(a, minlength=n_vertices) + np.bincount(b, minlength=n_vertices)

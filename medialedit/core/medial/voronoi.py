@@ -41,9 +41,10 @@ import pyvoronoi
 import shapely
 import shapely.affinity
 
+from medialedit import _native
 from medialedit.core.errors import SkeletonError
 from medialedit.core.medial.segments import SegmentInput, prepare_input
-from medialedit.core.shape import point_segment_distance
+from medialedit.core.shape import Figure, point_segment_distance
 
 # Boost's source categories of cells (pyvoronoi's numbering).
 _START_POINT = 1
@@ -80,11 +81,40 @@ class Diagram:
 def run_boost(a: np.ndarray, b: np.ndarray):
     """Construct the Boost diagram of segments a[i] -> b[i] and read it back as numpy arrays.
 
+    On the native core (:mod:`medialedit._native`) one C++ call does both; otherwise pyvoronoi constructs the
+    same diagram (the same Boost.Polygon algorithm, so the same arrays, bit for bit: the tests compare them)
+    and :func:`_read_back` converts its Python objects.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        (n, 2) int64 start and end points of the checked segments (scaled units).
+
     Returns
     -------
-    vxy : (V, 2) float64 vertices; edges : (H, 4) int64 rows (start, end, cell, twin) with -1 for infinity;
-    flags : (H, 2) bool (is_primary, is_linear); cells : (C, 3) int64 rows (site, source_category,
-    contains_point).
+    tuple
+        ``(vxy, edges, flags, cells)``: (V, 2) float64 vertices; (H, 4) int64 rows (start, end, cell, twin)
+        with -1 for infinity; (H, 2) bool (is_primary, is_linear); (C, 3) int64 rows (site, source_category,
+        contains_point), categories in pyvoronoi's numbering (1 = a segment's start point, 2 = its end point).
+    """
+    if _native.core is not None:
+        vxy, edges, flags, cells, _ = _native.core.voronoi(a, b)
+        return vxy, edges, flags, cells
+    return run_pyvoronoi(a, b)
+
+
+def run_pyvoronoi(a: np.ndarray, b: np.ndarray):
+    """The diagram of :func:`run_boost` on the pure path: pyvoronoi, whatever core is in use.
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        (n, 2) int64 start and end points of the checked segments (scaled units).
+
+    Returns
+    -------
+    tuple
+        ``(vxy, edges, flags, cells)`` as :func:`run_boost` gives them.
     """
     pv = pyvoronoi.Pyvoronoi(1)
     for s in np.hstack([a, b]).reshape(-1, 2, 2).tolist():
@@ -140,13 +170,30 @@ def parabola_frame(focus: np.ndarray, s0: np.ndarray, s1: np.ndarray):
     return origin, d, n, h
 
 
-def voronoi_diagram(figure) -> Diagram:
+def voronoi_diagram(figure: Figure) -> Diagram:
     """The checked, kept part of the segment Voronoi diagram of a figure (scaled coordinates).
+
+    Parameters
+    ----------
+    figure : Figure
+        The figure, in pixels.
+
+    Returns
+    -------
+    Diagram
+        The primary finite Voronoi edges inside the figure, with their vertices and sites.
 
     Raises
     ------
-    FigureError : the figure cannot be used (see :func:`prepare_input`).
-    SkeletonError : bad input after repair, or a diagram failing its checks.
+    FigureError
+        When the figure cannot be used (see :func:`prepare_input`).
+    SkeletonError
+        For bad input after repair, or a diagram failing its checks.
+
+    References
+    ----------
+    .. [1] Boost.Polygon, Voronoi diagram of points and segments (A. Sydorchuk), through ``pyvoronoi``:
+       https://www.boost.org/doc/libs/release/libs/polygon/doc/voronoi_main.htm
     """
     inp = prepare_input(figure)
     return diagram_of(inp)

@@ -1,7 +1,7 @@
-"""Raster to polygon: the minimal-perimeter boundary of a figure mask (method.md, step 1).
+"""Raster to polygon: the minimal-perimeter boundary of a figure mask (docs/method.md, step 1).
 
 Pixel centres are the lattice points (x = column, y = row); black = figure (mask True), white = background.
-The lattice is triangulated with the diagonal rule of method.md (figure 8-connected, background
+The lattice is triangulated with the diagonal rule of docs/method.md (figure 8-connected, background
 4-connected, see :mod:`medialedit.core.raster.lattice`); the two-coloured triangles form one closed corridor per
 ring, and in each corridor the closed polyline of minimal length is found by a funnel (string-pulling) pass
 that starts and ends at the corridor's extreme point (its topmost, then leftmost black point for an outer
@@ -25,6 +25,7 @@ walk and funnel then touch only the corridors, so they grow with the boundary le
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -70,10 +71,31 @@ class Boundary:
 
 
 def trace_boundary(mask: np.ndarray) -> Boundary:
-    """The minimal-perimeter polygon of a figure mask (H, W), True = figure.
+    """The minimal-perimeter polygon of a figure mask (docs/method.md, step 1).
 
-    Raises :class:`FigureError` when the mask is not two-dimensional, or when nothing of non-zero width is
-    left (an empty mask, or only isolated pixels and thin lines).
+    Parameters
+    ----------
+    mask : ndarray (H, W) bool
+        True = figure.
+
+    Returns
+    -------
+    Boundary
+        The figure (integer vertices) and the pixel counts of the parts of zero width it drops or fills.
+
+    Raises
+    ------
+    FigureError
+        When the mask is not two-dimensional, or when nothing of non-zero width is left (an empty mask, or
+        only isolated pixels and thin lines).
+
+    References
+    ----------
+    .. [1] L. M. Mestetskii, "Continuous morphology of binary images: figures, skeletons, circulars",
+       Fizmatlit, 2009 (in Russian): the minimal-perimeter polygon in the boundary corridor of a binary image.
+    .. [2] D. T. Lee and F. P. Preparata, "Euclidean shortest paths in the presence of rectilinear barriers",
+       Networks 14(3), 1984; J. Hershberger and J. Snoeyink, "Computing minimum length paths of a given
+       homotopy class", Computational Geometry 4(2), 1994: the funnel algorithm used in each corridor.
     """
     arr = np.asarray(mask)
     if arr.ndim != 2:
@@ -82,9 +104,7 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     wp = w + 2
     padded = np.zeros((h + 2, wp), dtype=np.uint8)
     padded[1:-1, 1:-1] = arr.astype(bool, copy=False)
-    bs, ws, corridors = _walk_corridors(padded)
-    bflat = np.asarray(bs)
-    wflat = np.asarray(ws)
+    bflat, wflat, corridors = _lattice.walk_corridors(padded)
     shells, holes, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, corridors)
 
     if not shells:
@@ -112,30 +132,7 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
 
 
 Loop = tuple[list[tuple[int, int]], int]  # a ring's vertices, and a black point of the component it belongs to
-Corridor = tuple[int, int, bool, int]  # (first portal, end, outer, a black point of it)
-
-
-def _walk_corridors(padded: np.ndarray) -> tuple[list[int], list[int], list[Corridor]]:
-    """The black and white ends of the portals of all corridors of the padded mask, one corridor after another,
-    and each corridor's portal range, kind (outer ring or hole) and a black point of it."""
-    wp = padded.shape[1]
-    pix = memoryview(padded.reshape(-1))  # indexing gives ints, as bytes would, without a copy
-    seen: set[int] = set()
-    bs: list[int] = []
-    ws: list[int] = []
-    corridors: list[Corridor] = []
-    # The first unseen two-coloured horizontal edge in raster order of each corridor ends, on its right,
-    # at the corridor's extreme point: black for an outer ring, white for a hole. Its left end (a hole's)
-    # or right end (an outer ring's) is a black point of the component the ring belongs to.
-    for s in _lattice.horizontal_portals(padded).tolist():
-        if s in seen:
-            continue
-        outer = pix[s + 1] == 1
-        b, wt = (s + 1, s) if outer else (s, s + 1)
-        first = len(bs)
-        _lattice.walk_corridor(pix, wp, b, wt, seen, bs, ws)
-        corridors.append((first, len(bs), outer, b))
-    return bs, ws, corridors
+Corridor = _lattice.Corridor  # (first portal, end, outer, a black point of it)
 
 
 def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: list[Corridor]) -> tuple[
@@ -144,16 +141,12 @@ def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: li
     """The shortest closed path of every corridor, as loops of area: (outer loops, hole loops, portal ranges of
     corridors that lost something and where, ranges of outer corridors without any area, ranges of hole
     corridors without any area)."""
-    # Padded flat index -> image (x, y), for all portals at once (the padding shifts by one).
-    by, bx = np.divmod(bflat, wp)
-    wy, wx = np.divmod(wflat, wp)
-    bx, by, wx, wy = (bx - 1).tolist(), (by - 1).tolist(), (wx - 1).tolist(), (wy - 1).tolist()
     shells: list[Loop] = []
     holes: list[Loop] = []
     partial: list[tuple[int, int, list]] = []
     dropped_whole: list[tuple[int, int]] = []
     filled_whole: list[tuple[int, int]] = []
-    paths = [_lattice.shortest_closed_path(bx, by, wx, wy, outer, first, end) for first, end, outer, _ in corridors]
+    paths = _lattice.closed_paths(bflat, wflat, wp, corridors)
     for (first, end, outer, b), (loops, lost) in zip(corridors, _lattice.ring_loops(paths), strict=True):
         if not loops:
             # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
@@ -244,7 +237,7 @@ def _clean_coords(coords) -> np.ndarray:
 
 
 def _count_exact(
-    figure: Figure, bflat: np.ndarray, wflat: np.ndarray, ranges: list[tuple[int, int, list | None]], wp: int
+    figure: Figure, bflat: np.ndarray, wflat: np.ndarray, ranges: Sequence[tuple[int, int, list | None]], wp: int
 ) -> tuple[int, int]:
     """(black points the closed figure does not cover, white points inside its open interior) among the
     points of the portals in ``ranges`` that lie in the range's boxes (all of them for ``None``).
@@ -261,7 +254,7 @@ def _count_exact(
     return dropped, filled
 
 
-def _gather(flat: np.ndarray, ranges: list[tuple[int, int, list | None]], wp: int) -> np.ndarray:
+def _gather(flat: np.ndarray, ranges: Sequence[tuple[int, int, list | None]], wp: int) -> np.ndarray:
     """The flat points of the ranges, each limited to its boxes (image coordinates, closed)."""
     chunks = []
     for first, end, boxes in ranges:

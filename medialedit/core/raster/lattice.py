@@ -1,4 +1,4 @@
-"""The pixel lattice, its boundary corridors and the shortest closed path in each (method.md, step 1).
+"""The pixel lattice, its boundary corridors and the shortest closed path in each (docs/method.md, step 1).
 
 Private to :mod:`medialedit.core.raster.boundary`. Everything here works on the *padded* mask (one background
 pixel all round, so that every lattice point the walk touches exists) and on *flat* point indices
@@ -15,13 +15,23 @@ triangles form disjoint closed chains: the corridors, one per ring. The walk goe
 the triangle on the left of b -> w (positive cross product in (x, y) numbers); that triangle's third point t
 replaces b when it is black and w when it is white. Going this way the black side is always on the left, so
 outer rings come out counter-clockwise in (x, y) numbers and holes clockwise.
+
+Two paths give identical results: on the native core (:mod:`medialedit._native`) :func:`walk_corridors` and
+:func:`closed_paths` run in C++ over arrays, otherwise they run :func:`walk_corridor` and
+:func:`shortest_closed_path` here, in Python (the cross-check tests compare both on random masks and real
+images).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from medialedit import _native
 from medialedit.core.shape import rings_kept
+
+Corridor = tuple[int, int, bool, int]  # (first portal, end, outer, a black point of it)
+#: Closed paths as one (P, 2) int64 array of points and (K + 1,) offsets: path k is points[offsets[k]:offsets[k+1]].
+FlatPaths = tuple[np.ndarray, np.ndarray]
 
 
 def horizontal_portals(padded: np.ndarray) -> np.ndarray:
@@ -29,6 +39,74 @@ def horizontal_portals(padded: np.ndarray) -> np.ndarray:
     wp = padded.shape[1]
     idx = np.flatnonzero(padded[:, 1:] != padded[:, :-1])
     return idx + idx // (wp - 1)
+
+
+def walk_corridors(padded: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[Corridor]]:
+    """The portals of all corridors of the padded mask, one corridor after another.
+
+    The first unseen two-coloured horizontal edge in raster order of each corridor ends, on its right, at the
+    corridor's extreme point: black for an outer ring, white for a hole. Its left end (a hole's) or right end
+    (an outer ring's) is a black point of the component the ring belongs to.
+
+    Parameters
+    ----------
+    padded : numpy.ndarray
+        (H + 2, W + 2) uint8 mask, 1 = black, with one background pixel all round.
+
+    Returns
+    -------
+    tuple
+        ``(bs, ws, corridors)``: the (n,) int64 flat indices of the black and of the white end of every portal,
+        and per corridor its :data:`Corridor` (first portal, end, outer, a black point of it).
+    """
+    if _native.core is not None:
+        bs, ws, table = _native.core.corridors(np.ascontiguousarray(padded, dtype=np.uint8))
+        return bs, ws, [(f, e, bool(o), b) for f, e, o, b in table.tolist()]
+    wp = padded.shape[1]
+    pix = padded.reshape(-1).data  # a memoryview: indexing gives ints, as bytes would, without a copy
+    seen: set[int] = set()
+    bl: list[int] = []
+    wl: list[int] = []
+    corridors: list[Corridor] = []
+    for s in horizontal_portals(padded).tolist():
+        if s in seen:
+            continue
+        outer = pix[s + 1] == 1
+        b, wt = (s + 1, s) if outer else (s, s + 1)
+        first = len(bl)
+        walk_corridor(pix, wp, b, wt, seen, bl, wl)
+        corridors.append((first, len(bl), outer, b))
+    return np.asarray(bl, dtype=np.int64), np.asarray(wl, dtype=np.int64), corridors
+
+
+def closed_paths(
+    bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: list[Corridor]
+) -> list[list[tuple[int, int]]] | FlatPaths:
+    """The shortest closed path of every corridor (:func:`shortest_closed_path`), in image coordinates.
+
+    Parameters
+    ----------
+    bflat, wflat : numpy.ndarray
+        (n,) int64 flat indices of the black and white ends of the portals (as :func:`walk_corridors` gives).
+    wp : int
+        Row length of the padded mask.
+    corridors : list of Corridor
+        Each corridor's portal range, kind and black point.
+
+    Returns
+    -------
+    list or FlatPaths
+        A list of paths (lists of (x, y)) on the pure path, the same paths as :data:`FlatPaths` on the native
+        core; :func:`ring_loops` takes either.
+    """
+    if _native.core is not None:
+        table = np.array(corridors, dtype=np.int64).reshape(-1, 4)
+        return _native.core.closed_paths(bflat, wflat, wp, table)
+    # Padded flat index -> image (x, y), for all portals at once (the padding shifts by one).
+    by, bx = np.divmod(bflat, wp)
+    wy, wx = np.divmod(wflat, wp)
+    bxl, byl, wxl, wyl = (bx - 1).tolist(), (by - 1).tolist(), (wx - 1).tolist(), (wy - 1).tolist()
+    return [shortest_closed_path(bxl, byl, wxl, wyl, outer, first, end) for first, end, outer, _ in corridors]
 
 
 def walk_corridor(
@@ -75,8 +153,33 @@ def shortest_closed_path(
     Portal i joins the black point (bx[i], by[i]) on the left of the walking direction to the white point
     (wx[i], wy[i]) on the right. The path starts and ends at the extreme point of the corridor, the black end
     of portal 0 when ``start_black`` (an outer ring) or its white end otherwise (a hole); that point is a
-    vertex of the minimal-perimeter polygon. Returns the path's vertices, the start first, not repeated.
-    Only the portals ``start:stop`` of the lists are used (portal 0 above meaning portal ``start``).
+    vertex of the minimal-perimeter polygon. Only the portals ``start:stop`` of the lists are used (portal 0
+    above meaning portal ``start``).
+
+    Parameters
+    ----------
+    bx, by : list of int
+        The black ends of the portals, in walking order.
+    wx, wy : list of int
+        Their white ends.
+    start_black : bool
+        Start at the black end of the first portal (an outer ring) rather than its white end (a hole).
+    start : int, default 0
+        The first portal used.
+    stop : int or None, default None
+        One past the last portal used; None: the end of the lists.
+
+    Returns
+    -------
+    list of (int, int)
+        The path's vertices, the start first, not repeated.
+
+    References
+    ----------
+    .. [1] D. T. Lee and F. P. Preparata, "Euclidean shortest paths in the presence of rectilinear barriers",
+       Networks 14(3), 1984.
+    .. [2] J. Hershberger and J. Snoeyink, "Computing minimum length paths of a given homotopy class",
+       Computational Geometry 4(2), 1994.
     """
     n = len(bx) if stop is None else stop
     ex, ey = (bx[start], by[start]) if start_black else (wx[start], wy[start])
@@ -137,15 +240,19 @@ def shortest_closed_path(
 Box = tuple[int, int, int, int]  # (x0, y0, x1, y1), closed
 
 
-def ring_loops(paths: list[list[tuple[int, int]]]) -> list[tuple[list[list[tuple[int, int]]], list[Box]]]:
+def ring_loops(
+    paths: list[list[tuple[int, int]]] | FlatPaths,
+) -> list[tuple[list[list[tuple[int, int]]], list[Box]]]:
     """For each closed shortest path: its loops of area, and boxes around whatever of zero width was cut off.
+
+    ``paths`` is a list of paths, or all of them as :data:`FlatPaths` (as the native core gives them).
 
     The paths are cleaned all at once (:func:`medialedit.core.shape.rings.rings_kept`), each split where it
     touches itself (:func:`split_loops`) and each loop cleaned again; loops without area are left out. Only
     inside the boxes (a spike's, a lost loop's, a pinch point's) can pixels of the corridor end up outside the
     figure (black) or inside it (white); no boxes means nothing was lost.
     """
-    rings, boxes = _clean(paths)
+    rings, boxes = _clean_flat(*paths) if isinstance(paths, tuple) else _clean(paths)
     out = []
     for ring, lost in zip(rings, boxes, strict=True):
         pieces = split_loops(ring) if len(ring) >= 3 else [ring]
@@ -182,15 +289,20 @@ def _clean(rings: list[list[tuple[int, int]]]) -> tuple[list[list[tuple[int, int
     """
     lengths = np.array([len(r) for r in rings], dtype=np.int64)
     offsets = np.concatenate(([0], np.cumsum(lengths)))
-    flat = [p for r in rings for p in r]
-    pts = np.array(flat, dtype=np.int64).reshape(-1, 2)
+    pts = np.array([p for r in rings for p in r], dtype=np.int64).reshape(-1, 2)
+    return _clean_flat(pts, offsets)
+
+
+def _clean_flat(pts: np.ndarray, offsets: np.ndarray) -> tuple[list[list[tuple[int, int]]], list[list[Box]]]:
+    """:func:`_clean` of rings given as :data:`FlatPaths`."""
+    n_rings = len(offsets) - 1
     kept = np.flatnonzero(rings_kept(pts, offsets))
-    ring_of = np.repeat(np.arange(len(rings)), lengths)
-    counts = np.bincount(ring_of[kept], minlength=len(rings))
+    ring_of = np.repeat(np.arange(n_rings), np.diff(offsets))
+    counts = np.bincount(ring_of[kept], minlength=n_rings)
     bounds = np.concatenate(([0], np.cumsum(counts))).tolist()
-    kl = kept.tolist()
-    cleaned = [[flat[i] for i in kl[s:e]] for s, e in zip(bounds[:-1], bounds[1:], strict=True)]
-    boxes: list[list[Box]] = [[] for _ in rings]
+    flat = list(map(tuple, pts[kept].tolist()))
+    cleaned = [flat[s:e] for s, e in zip(bounds[:-1], bounds[1:], strict=True)]
+    boxes: list[list[Box]] = [[] for _ in range(n_rings)]
     if len(kept) < len(pts):
         for ring, box in _spike_boxes(pts, offsets, kept, ring_of[kept], counts):
             boxes[ring].append(box)

@@ -1,0 +1,191 @@
+// The boundary's corridors and their shortest closed paths, natively: the same walk and the same funnel as the
+// pure path in medialedit/core/raster/lattice.py (walk_corridor, shortest_closed_path), step for step, so
+// that both give identical polygons.
+#include "native.hpp"
+
+#include <cstring>
+#include <stdexcept>
+#include <vector>
+
+namespace medialedit {
+
+namespace {
+
+// One bit per lattice point: the left ends of the horizontal portals already walked.
+class Bits {
+public:
+    explicit Bits(std::size_t n) : words_((n + 63) / 64, 0) {}
+    bool get(std::int64_t k) const { return (words_[k >> 6] >> (k & 63)) & 1U; }
+    void set(std::int64_t k) { words_[k >> 6] |= std::uint64_t(1) << (k & 63); }
+
+private:
+    std::vector<std::uint64_t> words_;
+};
+
+// Walk the corridor through portal (b, w), appending its portals; marks the left ends of horizontal portals.
+void walk(const std::uint8_t* pix, std::int64_t wp, std::int64_t b, std::int64_t w, Bits& seen,
+          std::vector<std::int64_t>& bs, std::vector<std::int64_t>& ws) {
+    const std::int64_t b0 = b, w0 = w;
+    bs.push_back(b);
+    ws.push_back(w);
+    while (true) {
+        const std::int64_t d = w - b;
+        std::int64_t off;
+        // The third point of the triangle on the left of b -> w, as an offset from b (see lattice.py).
+        if (d == 1) off = wp + 1;
+        else if (d == -1) off = -wp - 1;
+        else if (d == wp) off = -1;
+        else if (d == -wp) off = 1;
+        else if (d == wp + 1) off = wp;
+        else if (d == -wp - 1) off = -wp;
+        else if (d == wp - 1) off = -1;
+        else if (d == 1 - wp) off = 1;
+        else throw std::runtime_error("corridors: a portal is not a lattice edge");
+        std::int64_t t = b + off;
+        if (d == 1) seen.set(b);
+        else if (d == -1) seen.set(w);
+        else if ((d == wp || d == -wp) && pix[t] == 0 && pix[t + d]) t += d;
+        if (pix[t]) b = t;
+        else w = t;
+        if (b == b0 && w == w0) return;
+        bs.push_back(b);
+        ws.push_back(w);
+    }
+}
+
+IntArray to_array(const std::vector<std::int64_t>& v, py::ssize_t cols) {
+    IntArray out({static_cast<py::ssize_t>(v.size()) / cols, cols});
+    std::copy(v.begin(), v.end(), out.mutable_data());
+    return out;
+}
+
+struct Pt {
+    std::int64_t x, y;
+    bool operator==(const Pt& o) const { return x == o.x && y == o.y; }
+    bool operator!=(const Pt& o) const { return !(*this == o); }
+};
+
+std::int64_t cross(Pt a, Pt u, Pt v) { return (u.x - a.x) * (v.y - a.y) - (u.y - a.y) * (v.x - a.x); }
+
+// The funnel over the portals [start, stop) with black ends bl and white ends wh (image coordinates).
+void funnel(const std::vector<Pt>& bl, const std::vector<Pt>& wh, std::int64_t start, std::int64_t stop,
+            bool start_black, std::vector<Pt>& path) {
+    const std::vector<Pt>& side = start_black ? bl : wh;
+    const Pt e = side[start];
+    std::int64_t lo = start, hi = stop;
+    while (lo < stop && side[lo] == e) ++lo;
+    while (hi > lo && side[hi - 1] == e) --hi;
+    const std::int64_t m = hi - lo + 1;  // portals lo..hi-1, then the start point as a degenerate portal
+    auto L = [&](std::int64_t i) { return i < m - 1 ? bl[lo + i] : e; };
+    auto R = [&](std::int64_t i) { return i < m - 1 ? wh[lo + i] : e; };
+    const std::size_t first = path.size();
+    path.push_back(e);
+    Pt apex = e, pl = e, pr = e;
+    std::int64_t li = -1, ri = -1, i = 0;
+    while (i < m) {
+        Pt q = R(i);
+        if (q != pr && cross(apex, pr, q) >= 0) {
+            if (pl == apex || cross(apex, pl, q) < 0) {
+                pr = q;
+                ri = i;
+            } else {
+                apex = pl;
+                path.push_back(apex);
+                i = li + 1;
+                pr = apex;
+                ri = li;
+                continue;
+            }
+        }
+        q = L(i);
+        if (q != pl && cross(apex, pl, q) <= 0) {
+            if (pr == apex || cross(apex, pr, q) > 0) {
+                pl = q;
+                li = i;
+            } else {
+                apex = pr;
+                path.push_back(apex);
+                i = ri + 1;
+                pl = apex;
+                li = ri;
+                continue;
+            }
+        }
+        ++i;
+    }
+    if (path.size() - first > 1 && path.back() == e) path.pop_back();
+}
+
+}  // namespace
+
+py::tuple corridors(const ByteArray& padded) {
+    if (padded.ndim() != 2 || padded.shape(1) < 2) throw std::invalid_argument("corridors: a padded 2-D mask");
+    const std::int64_t hp = padded.shape(0), wp = padded.shape(1);
+    const std::uint8_t* pix = padded.data();
+    Bits seen(static_cast<std::size_t>(hp * wp));
+    std::vector<std::int64_t> bs, ws, table;
+    {
+        py::gil_scoped_release release;
+        for (std::int64_t r = 0; r < hp; ++r) {
+            const std::int64_t row = r * wp, stop = row + wp - 1;
+            for (std::int64_t s = row; s < stop; ++s) {
+                // eight pixels at a time where nothing changes (most of the image)
+                while (s + 9 <= stop + 1) {
+                    std::uint64_t here, next;
+                    std::memcpy(&here, pix + s, 8);
+                    std::memcpy(&next, pix + s + 1, 8);
+                    if (here != next) break;
+                    s += 8;
+                }
+                if (s >= stop) break;
+                if (pix[s] == pix[s + 1] || seen.get(s)) continue;
+                const bool outer = pix[s + 1] != 0;
+                const std::int64_t b = outer ? s + 1 : s, w = outer ? s : s + 1;
+                const auto first = static_cast<std::int64_t>(bs.size());
+                walk(pix, wp, b, w, seen, bs, ws);
+                table.insert(table.end(), {first, static_cast<std::int64_t>(bs.size()), outer ? 1 : 0, b});
+            }
+        }
+    }
+    return py::make_tuple(to_array(bs, 1).reshape({static_cast<py::ssize_t>(bs.size())}),
+                          to_array(ws, 1).reshape({static_cast<py::ssize_t>(ws.size())}), to_array(table, 4));
+}
+
+py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_t wp, const IntArray& table) {
+    if (bflat.ndim() != 1 || wflat.ndim() != 1 || bflat.shape(0) != wflat.shape(0) || wp < 2) {
+        throw std::invalid_argument("closed_paths: bflat and wflat must be flat arrays of one length");
+    }
+    if (table.ndim() != 2 || table.shape(1) != 4) throw std::invalid_argument("closed_paths: a (K, 4) table");
+    const std::int64_t n = bflat.shape(0), K = table.shape(0);
+    const std::int64_t* pb = bflat.data();
+    const std::int64_t* pw = wflat.data();
+    const std::int64_t* pt = table.data();
+    for (std::int64_t k = 0; k < K; ++k) {
+        if (pt[4 * k] < 0 || pt[4 * k] >= pt[4 * k + 1] || pt[4 * k + 1] > n) {
+            throw std::invalid_argument("closed_paths: a corridor's portal range is out of bounds");
+        }
+    }
+    std::vector<Pt> path;
+    std::vector<std::int64_t> offsets{0};
+    {
+        py::gil_scoped_release release;
+        std::vector<Pt> bl(n), wh(n);
+        for (std::int64_t i = 0; i < n; ++i) {
+            bl[i] = {pb[i] % wp - 1, pb[i] / wp - 1};
+            wh[i] = {pw[i] % wp - 1, pw[i] / wp - 1};
+        }
+        for (std::int64_t k = 0; k < K; ++k) {
+            funnel(bl, wh, pt[4 * k], pt[4 * k + 1], pt[4 * k + 2] != 0, path);
+            offsets.push_back(static_cast<std::int64_t>(path.size()));
+        }
+    }
+    IntArray points({static_cast<py::ssize_t>(path.size()), py::ssize_t(2)});
+    std::int64_t* pp = points.mutable_data();
+    for (const Pt& p : path) {
+        *pp++ = p.x;
+        *pp++ = p.y;
+    }
+    return py::make_tuple(points, to_array(offsets, 1).reshape({static_cast<py::ssize_t>(offsets.size())}));
+}
+
+}  // namespace medialedit
