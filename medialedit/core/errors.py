@@ -27,3 +27,30 @@ class DeformationError(MedialEditError):
 
 class SessionError(MedialEditError):
     """A session file is broken, of a newer format, or does not match its source image."""
+
+
+def shorten(value: object, limit: int = 40) -> str:
+    """``value`` as short text for a message: a huge number or string is never echoed in full.
+
+    Numbers are shown with ``str``, anything else with ``repr``, cut to ``limit`` characters with an ellipsis.
+
+    Parameters
+    ----------
+    value : object
+        What to show.
+    limit : int
+        The most characters kept before the ellipsis.
+
+    Returns
+    -------
+    str
+        The text, with the total length in characters after the ellipsis when it was cut.
+    """
+    try:
+        text = str(value) if isinstance(value, int | float) and not isinstance(value, bool) else repr(value)
+    except ValueError:  # an integer beyond Python's limit on digits converted to text
+        bits = value.bit_length() if isinstance(value, int) else 0
+        return f"a number of about {int(bits * 0.30103)} digits"
+    if len(text) <= limit:
+        return text
+    return f"{text[:limit]}... ({len(text)} characters)"

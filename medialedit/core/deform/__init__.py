@@ -7,6 +7,7 @@ new figure), :func:`check_angle`.
 """
 
 from medialedit.core.deform.cut import DISK_CHORD_ERROR, Cut, cut_fragment, rotate_fragment, split_at
+from medialedit.core.deform.hover import Hovered, hover
 from medialedit.core.deform.joint import (
     MIN_JOINT_RADIUS,
     MIN_REST_ARC,
@@ -26,6 +27,7 @@ __all__ = [
     "MIN_JOINT_RADIUS",
     "MIN_REST_ARC",
     "Cut",
+    "Hovered",
     "Joint",
     "Selection",
     "check_angle",
@@ -33,6 +35,7 @@ __all__ = [
     "choose_side",
     "cut_fragment",
     "fragment_segments",
+    "hover",
     "pick",
     "resolve_joint",
     "rest_arc_degrees",

@@ -1,4 +1,4 @@
-"""Rotation of a fragment of the figure at a joint of its skeleton (method.md, step 3).
+"""Rotation of a fragment of the figure at a joint of its skeleton (docs/method.md, step 3).
 
 A joint is a point O of the full skeleton with its inscribed circle S(O) of radius r and one *side*: an edge
 leaving O. The side's two generating boundary sites have the tangent points C1, C2 (the feet of the
@@ -7,6 +7,11 @@ fragment and the rest. A rotation by ``angle`` gives ``union(rest, rotate(M_s, O
 
 Coordinates are image coordinates (x = column, y = row, pixel centres at integers); angles are degrees,
 positive = counter-clockwise as seen on screen (see :mod:`medialedit.core.shape.geometry`).
+
+References
+----------
+.. [1] L. M. Mestetskii, "Continuous morphology of binary images: figures, skeletons, circulars", Fizmatlit,
+   2009 (in Russian).
 """
 
 from __future__ import annotations
@@ -28,12 +33,15 @@ from medialedit.core.deform.joint import (
     loop_message,
     tangent_direction,
 )
+from medialedit.core.deform.thinning import thin_figure
 from medialedit.core.errors import DeformationError
-from medialedit.core.medial.skeleton import Skeleton
-from medialedit.core.shape.figure import Figure, normalize_figure, polygonal_part
-from medialedit.core.shape.geometry import (
+from medialedit.core.medial import Skeleton
+from medialedit.core.shape import (
+    Figure,
     disk,
+    normalize_figure,
     point_segment_distance,
+    polygonal_part,
     project_on_segments,
     rotate_geometry,
     rotate_points,
@@ -49,8 +57,30 @@ DISK_CHORD_ERROR = 0.05
 class Cut:
     """The figure cut at a joint: ``moving`` (M_s) turns around ``centre``, ``rest`` stays, ``disk`` fills.
 
-    ``direction`` is the unit vector at the centre that points into the moving part (the bisector of the two
-    radii to the tangent points on the fragment's side), ``tangents`` are C1 and C2 (2, 2).
+    Made by :func:`cut_fragment`; a drag previews with :meth:`figure_at` and the release applies
+    :meth:`result`.
+
+    Parameters
+    ----------
+    joint : Joint
+        The joint that was cut.
+    moving : Figure
+        M_s, the part that turns: bounded by the two radii O-C1, O-C2 and the boundary arc between C1 and C2
+        on the side's fragment.
+    rest : BaseGeometry
+        The figure without the moving part.
+    disk : Polygon
+        The joint's inscribed disk as a polygon (chord error :data:`DISK_CHORD_ERROR`).
+    centre : (float, float)
+        O, the joint's point, in pixels.
+    radius : float
+        The inscribed radius at O, in pixels.
+    tangents : ndarray (2, 2) or None, default None
+        C1 and C2, the tangent points of the side's two boundary sites.
+    direction : (float, float), default (1.0, 0.0)
+        The unit vector at the centre that points into the moving part (the bisector of the radii to C1, C2).
+    _base : BaseGeometry or None, default None
+        ``rest`` united with ``disk`` once, prepared (None: united on each call).
     """
 
     joint: Joint
@@ -59,19 +89,35 @@ class Cut:
     disk: Polygon
     centre: tuple[float, float]
     radius: float
-    tangents: np.ndarray = field(repr=False, compare=False, default=None)
+    tangents: np.ndarray | None = field(repr=False, compare=False, default=None)
     direction: tuple[float, float] = field(repr=False, compare=False, default=(1.0, 0.0))
-    _base: BaseGeometry = field(repr=False, compare=False, default=None)
+    _base: BaseGeometry | None = field(repr=False, compare=False, default=None)
 
     def figure_at(self, angle_deg: float) -> BaseGeometry:
         """The preview figure with the moving part turned by ``angle_deg`` (screen-CCW) around the centre.
 
         Rotate + union + disk only (the disk is its own image under the rotation, so rest and disk are
         united once when the cut is made). Valid but not normalized; see :func:`rotate_fragment`.
+
+        Parameters
+        ----------
+        angle_deg : float
+            The angle in degrees, counter-clockwise on screen.
+
+        Returns
+        -------
+        BaseGeometry
+            The polygons of the turned figure.
+
+        Raises
+        ------
+        DeformationError
+            For an angle that is not a finite number.
         """
         a = wrap_angle(check_angle(angle_deg))
         moved = self.moving if a == 0.0 else rotate_geometry(self.moving, self.centre, a)
-        out = shapely.union(self._base, moved)
+        base = self._base if self._base is not None else shapely.union(self.rest, self.disk)
+        out = shapely.union(base, moved)
         # an overlay may add stray lines where parts touch; the figure is the polygons
         return out if out.geom_type in ("Polygon", "MultiPolygon") else polygonal_part(out)
 
@@ -82,21 +128,61 @@ class Cut:
         meet the circle (C1, C2 and their turned images) as extra vertices: the corners of the rest and of
         the turned part sit on the true circle, and without them the union would keep notches up to the
         chord error deep there, each a tiny concave corner that the next skeleton would sprout a branch for.
+        The union is then thinned (:func:`~medialedit.core.deform.thinning.thin_figure`): vertices that carry
+        no shape at :data:`~medialedit.core.deform.thinning.THIN_TOLERANCE` (0.02 px, below the chord error)
+        go, so that long sessions do not pile up vertices; the boundary moves by less than that tolerance.
+
+        Parameters
+        ----------
+        angle_deg : float
+            The angle in degrees, counter-clockwise on screen.
+
+        Returns
+        -------
+        Figure
+            ``union(rest, rotate(M_s), disk)``, normalized (see
+            :func:`~medialedit.core.shape.figure.normalize_figure`) and thinned.
+
+        Raises
+        ------
+        DeformationError
+            For an angle that is not a finite number.
         """
         a = wrap_angle(check_angle(angle_deg))
         if self.tangents is None:
-            return normalize_figure(self.figure_at(a))
+            return _thinned(normalize_figure(self.figure_at(a)))
         moved = self.moving if a == 0.0 else rotate_geometry(self.moving, self.centre, a)
         corners = np.vstack([self.tangents, rotate_points(self.tangents, self.centre, a)])
         full_disk = _disk_through(self.disk, self.centre, self.radius, corners)
-        return normalize_figure(shapely.union_all([self.rest, moved, full_disk]))
+        return _thinned(normalize_figure(shapely.union_all([self.rest, moved, full_disk])))
 
 
 def cut_fragment(skeleton: Skeleton, joint: Joint) -> Cut:
     """Cut the skeleton's figure at ``joint``: M_s on the side's fragment, the rest, and the joint's disk.
 
-    Raises :class:`DeformationError` when the joint lies on a loop around a hole (the walk comes back to it),
-    when its inscribed circle has (almost) zero radius, or when the cut does not separate the figure.
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton; its figure is what is cut.
+    joint : Joint
+        The joint and the side whose fragment moves (see
+        :func:`~medialedit.core.deform.joint.resolve_joint`).
+
+    Returns
+    -------
+    Cut
+        The cut, ready to turn.
+
+    Raises
+    ------
+    DeformationError
+        When the joint lies on a loop around a hole (the walk comes back to it), when its inscribed circle
+        has (almost) zero radius, or when the cut does not separate the figure.
+
+    References
+    ----------
+    .. [1] L. M. Mestetskii, "Continuous morphology of binary images: figures, skeletons, circulars",
+       Fizmatlit, 2009 (in Russian): the figure as the union of its inscribed circles, cut at a circle.
     """
     point, side = joint.point, joint.side
     x, y, r = float(point.x), float(point.y), float(point.r)
@@ -119,7 +205,31 @@ def rotate_fragment(skeleton: Skeleton, joint: Joint, angle_deg: float) -> Figur
     """One full rotation: the figure with the joint's fragment turned by ``angle_deg``, normalized.
 
     ``union(rest, rotate(M_s), disk(O, r))`` with a disk of chord error <= 0.05 px, made valid, slivers
-    under 1e-3 px^2 removed. Raises :class:`DeformationError` (see :func:`cut_fragment`, bad angle).
+    under 1e-3 px^2 removed.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton of the figure.
+    joint : Joint
+        The joint and side.
+    angle_deg : float
+        The angle in degrees, counter-clockwise on screen.
+
+    Returns
+    -------
+    Figure
+        The new figure (its skeleton is not rebuilt here).
+
+    Raises
+    ------
+    DeformationError
+        As :func:`cut_fragment` does, and for an angle that is not a finite number.
+
+    References
+    ----------
+    .. [1] L. M. Mestetskii, "Continuous morphology of binary images: figures, skeletons, circulars",
+       Fizmatlit, 2009 (in Russian): the figure as the union of its inscribed circles, cut at a circle.
     """
     angle = check_angle(angle_deg)
     return cut_fragment(skeleton, joint).result(angle)
@@ -136,12 +246,38 @@ def split_at(
     c2: np.ndarray,
     direction: np.ndarray,
 ) -> tuple[BaseGeometry, BaseGeometry, np.ndarray]:
-    """Split ``figure`` by the polyline C1-O-C2 into (moving, rest, bisector).
+    """Split ``figure`` by the polyline C1-O-C2 into the moving part, the rest and the bisector.
 
-    ``direction`` points from O into the part that moves (the skeleton edge's direction); the moving part is
-    the piece bounded by the boundary arc between C1 and C2 on that side and the two radii. ``bisector`` is
-    the unit vector of the radii's bisector on the moving side. C1 and C2 must lie on the boundary of the
-    component holding O (inside a side or at a vertex); raises :class:`DeformationError` otherwise.
+    The moving part is the piece bounded by the boundary arc between C1 and C2 on the side ``direction``
+    points to, and the two radii. C1 and C2 must lie on the boundary of the component holding O (inside a
+    side or at a vertex).
+
+    Parameters
+    ----------
+    figure : BaseGeometry
+        The figure (Polygon or MultiPolygon).
+    centre : (float, float)
+        O, in pixels.
+    radius : float
+        The inscribed radius at O.
+    c1, c2 : ndarray (2,)
+        The tangent points.
+    direction : ndarray (2,)
+        Points from O into the part that moves (the skeleton edge's direction).
+
+    Returns
+    -------
+    moving : BaseGeometry
+        The part that turns.
+    rest : BaseGeometry
+        ``figure`` without it.
+    bisector : ndarray (2,)
+        The unit vector of the radii's bisector on the moving side.
+
+    Raises
+    ------
+    DeformationError
+        When C1 and C2 coincide, lie on two different rings, or cut nothing off.
     """
     o = np.asarray(centre, dtype=float)
     c1, c2 = np.asarray(c1, dtype=float), np.asarray(c2, dtype=float)
@@ -231,6 +367,12 @@ def _disk_through(
     allp, ang = allp[order], ang[order]
     keep = np.concatenate([[True], np.diff(ang) > 1e-9])
     return Polygon(allp[keep])
+
+
+def _thinned(figure: Figure) -> Figure:
+    """``figure`` thinned (see :mod:`medialedit.core.deform.thinning`), normalized again when a vertex went."""
+    thinned = thin_figure(figure)
+    return figure if thinned is figure else normalize_figure(thinned)
 
 
 def _polygon(coords: np.ndarray) -> BaseGeometry:

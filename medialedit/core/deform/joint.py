@@ -1,10 +1,10 @@
-"""Joints: where on the skeleton a rotation turns, and which side of that point moves (method.md, step 3).
+"""Joints: where on the skeleton a rotation turns, and which side of that point moves (docs/method.md, step 3).
 
-A joint is a point O of the full skeleton (a vertex, or a point inside an edge) and one *side* of it: an edge
+A joint is a point O of the full skeleton (a node, or a point inside an edge) and one *side* of it: an edge
 leaving O. The side's fragment is the depth-first walk from the side's far end with O blocked. These functions
 are the policy that the document, the command line and the editor share: :func:`snap_joint` finds the point a
 click names, :func:`choose_side` the side that holds a target, :func:`resolve_joint` both, with the rule that a
-degenerate vertex gives way to a better joint nearby.
+degenerate node gives way to a better joint nearby.
 
 Coordinates are image coordinates (x = column, y = row, pixel centres at integers).
 
@@ -22,15 +22,26 @@ from dataclasses import dataclass
 import numpy as np
 
 from medialedit.core.errors import DeformationError, SkeletonError
-from medialedit.core.medial.skeleton import Side, Skeleton, SkeletonPoint
-from medialedit.core.shape.geometry import point_segment_distance
+from medialedit.core.medial import Side, Skeleton, SkeletonPoint
+from medialedit.core.shape import point_segment_distance
 
 #: Inscribed circles smaller than this (px) cannot serve as a joint: nothing of width is cut off there.
 MIN_JOINT_RADIUS = 0.5
 
 
 def loop_message(x: float, y: float) -> str:
-    """The one-line refusal for a joint at (x, y) on a loop of the skeleton around a hole."""
+    """The one-line refusal for a joint at (x, y) on a loop of the skeleton around a hole.
+
+    Parameters
+    ----------
+    x, y : float
+        The joint, in pixels.
+
+    Returns
+    -------
+    str
+        The message, the same wherever the refusal is made (cut, pick, document).
+    """
     return (
         f"the joint at ({x:.1f}, {y:.1f}) lies on a loop of the skeleton around a hole: the part beyond it is "
         "not cut off there; pick a joint on a branch that leads away from the hole"
@@ -38,7 +49,20 @@ def loop_message(x: float, y: float) -> str:
 
 
 def corner_message(x: float, y: float, r: float) -> str:
-    """The one-line refusal for a joint at (x, y) whose inscribed circle (radius r) is a corner's."""
+    """The one-line refusal for a joint at (x, y) whose inscribed circle (radius r) is a corner's.
+
+    Parameters
+    ----------
+    x, y : float
+        The joint, in pixels.
+    r : float
+        Its inscribed radius, in pixels (below :data:`MIN_JOINT_RADIUS`).
+
+    Returns
+    -------
+    str
+        The message.
+    """
     return (
         f"the joint at ({x:.1f}, {y:.1f}) has an inscribed circle of radius {r:.2f} px (a corner of the "
         "outline): pick a joint further inside the figure"
@@ -47,13 +71,35 @@ def corner_message(x: float, y: float, r: float) -> str:
 
 @dataclass(frozen=True)
 class Joint:
-    """A rotation joint: a point of the full skeleton and the side (edge leaving it) whose fragment turns."""
+    """A rotation joint: a point of the full skeleton and the side (edge leaving it) whose fragment turns.
+
+    Parameters
+    ----------
+    point : SkeletonPoint
+        The centre O of the rotation: a node of the skeleton or a point inside an edge.
+    side : Side
+        One of ``skeleton.sides(point)``: the fragment beyond it is what turns.
+    """
 
     point: SkeletonPoint
     side: Side
 
 
 def check_finite(*values: float, what: str = "coordinates") -> None:
+    """Refuse any value that is not a finite number.
+
+    Parameters
+    ----------
+    *values : float
+        The values to check (user input: anything); each must convert to a finite float.
+    what : str, default "coordinates"
+        What the values are, for the message ("the {what} must be finite numbers").
+
+    Raises
+    ------
+    DeformationError
+        For the first value that is NaN, infinite or not a number.
+    """
     for v in values:
         try:
             ok = math.isfinite(float(v))
@@ -64,7 +110,23 @@ def check_finite(*values: float, what: str = "coordinates") -> None:
 
 
 def check_angle(angle_deg: float) -> float:
-    """``angle_deg`` as a float; raises :class:`DeformationError` for NaN, infinity or a non-number."""
+    """An angle checked and made a float.
+
+    Parameters
+    ----------
+    angle_deg : float
+        The angle in degrees.
+
+    Returns
+    -------
+    float
+        ``float(angle_deg)``.
+
+    Raises
+    ------
+    DeformationError
+        For NaN, infinity or a non-number.
+    """
     check_finite(angle_deg, what="angle")
     return float(angle_deg)
 
@@ -72,11 +134,31 @@ def check_angle(angle_deg: float) -> float:
 def snap_joint(
     skeleton: Skeleton, x: float, y: float, snap: float = 4.0, max_distance: float | None = None
 ) -> SkeletonPoint:
-    """The joint that a click at (x, y) picks: a graph vertex within ``snap`` px, else the nearest edge point.
+    """The joint that a click at (x, y) picks: a node within ``snap`` px, else the nearest edge point.
 
-    ``max_distance`` bounds the distance from (x, y) to the picked point; by default it is the point's
-    inscribed radius plus ``snap`` (a click anywhere on the limb, but not beside it). Raises
-    :class:`SkeletonError` when the click is farther than that.
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton.
+    x, y : float
+        The click, in pixels.
+    snap : float, default 4.0
+        A node within this distance (px) wins over the nearest point inside an edge.
+    max_distance : float or None, default None
+        The largest distance allowed from (x, y) to the picked point; None: the point's inscribed radius plus
+        ``snap`` (a click anywhere on the limb, but not beside it).
+
+    Returns
+    -------
+    SkeletonPoint
+        The picked point, with its distance from the click.
+
+    Raises
+    ------
+    SkeletonError
+        When the click is farther than allowed.
+    DeformationError
+        When a coordinate is not a finite number.
     """
     check_finite(x, y, what="joint coordinates")
     point = skeleton.nearest_point(float(x), float(y), snap=float(snap))
@@ -137,15 +219,17 @@ def _edge_segments(skeleton: Skeleton, edges: np.ndarray) -> tuple[np.ndarray, n
 
 
 def fragment_segments(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> tuple[np.ndarray, np.ndarray, bool]:
-    """The fragment on ``side`` of ``point`` as a polyline: chords (a, b) of its edges, and whether the walk
-    returned to the point (it lies on a loop).
+    """The fragment on ``side`` of ``point`` as a polyline, and whether the walk returned to the point.
+
+    The chords (a, b) join consecutive samples of the fragment's edges; a walk that comes back to the point
+    means that the point lies on a loop around a hole.
 
     Parameters
     ----------
     skeleton : Skeleton
         The full skeleton.
     point : SkeletonPoint
-        The joint (a vertex, or a point inside an edge).
+        The joint (a node, or a point inside an edge).
     side : Side
         One of ``skeleton.sides(point)``.
 
@@ -157,11 +241,12 @@ def fragment_segments(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> t
         True when the walk came back to the point.
     """
     walk = skeleton.walk(point, side)
-    whole = np.array([e for e in np.asarray(walk.edges, dtype=int).ravel() if e != walk.partial_edge], dtype=int)
+    # the side's own edge is added once, oriented away from the point (from it, when the point lies inside it)
+    own = int(side.edge)
+    whole = np.array([e for e in np.asarray(walk.edges, dtype=int).ravel() if e != own], dtype=int)
     a, b = _edge_segments(skeleton, whole)
-    if walk.partial_edge is not None or point.node is not None:
-        part = _edge_part(skeleton, point, side)[:, :2]
-        a, b = np.vstack([a, part[:-1]]), np.vstack([b, part[1:]])
+    part = _edge_part(skeleton, point, side)[:, :2]
+    a, b = np.vstack([a, part[:-1]]), np.vstack([b, part[1:]])
     return a, b, bool(walk.returned)
 
 
@@ -188,7 +273,7 @@ def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) 
     Raises
     ------
     SkeletonError
-        When nothing leaves the point (an isolated vertex).
+        When nothing leaves the point (an isolated node).
     DeformationError
         When the target is not a pair of finite numbers.
     """
@@ -213,9 +298,23 @@ def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) 
 def rest_arc_degrees(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> float:
     """The angle (degrees) of the joint circle's arc that borders the rest when ``side`` turns.
 
-    Near a disk laid back by an earlier rotation the skeleton has clusters of vertices joined by short
+    Near a disk laid back by an earlier rotation the skeleton has clusters of nodes joined by short
     spokes to the disk polygon's corners; at some of them the side towards the target has both tangent
     points on the same short piece of arc, and the cut would keep only a sliver: the rest arc is tiny.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton.
+    point : SkeletonPoint
+        The joint.
+    side : Side
+        The side that would turn.
+
+    Returns
+    -------
+    float
+        The rest's arc in [0, 360] degrees; 0 when the side's tangent points or direction are degenerate.
     """
     o = np.array([point.x, point.y], dtype=float)
     c = np.asarray(side.tangents, dtype=float).reshape(2, 2) - o
@@ -233,16 +332,40 @@ def rest_arc_degrees(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> fl
 
 
 #: A cut whose rest keeps less than this arc of the joint circle (degrees) is a degenerate one (see
-#: :func:`rest_arc_degrees`); :func:`resolve_joint` then looks at the other vertices within the snap radius.
+#: :func:`rest_arc_degrees`); :func:`resolve_joint` then looks at the other nodes within the snap radius.
 MIN_REST_ARC = 45.0
 
 
 def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, snap: float = 4.0) -> Joint:
-    """The joint and side for a rotation at (x, y) towards (tx, ty): :func:`snap_joint` and
-    :func:`choose_side`, except that a vertex whose cut would keep only a sliver of the rest (a spoke vertex
-    inside an earlier joint disk, see :func:`rest_arc_degrees`) or whose circle has zero radius (a corner)
-    gives way to the next vertex within ``snap`` px, or to the nearest point inside an edge.
-    Raises :class:`SkeletonError` when (x, y) is too far from the skeleton.
+    """The joint and side for a rotation at (x, y) towards (tx, ty).
+
+    :func:`snap_joint` and :func:`choose_side`, except that a node whose cut would keep only a sliver of the
+    rest (a spoke node inside an earlier joint disk, see :func:`rest_arc_degrees`) or whose circle has zero
+    radius (a corner) gives way to the next node within ``snap`` px, or to the nearest point inside an
+    edge. This is the project's degenerate-node rule (docs/method.md, "The rules in one place").
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton.
+    x, y : float
+        The click that names the joint, in pixels.
+    tx, ty : float
+        The target that names the side, in pixels.
+    snap : float, default 4.0
+        The snap radius of :func:`snap_joint`, also the radius searched for a better node.
+
+    Returns
+    -------
+    Joint
+        The joint and its side; when no candidate is better, the first one snapped.
+
+    Raises
+    ------
+    SkeletonError
+        When (x, y) is too far from the skeleton.
+    DeformationError
+        When a coordinate is not a finite number.
     """
     first = snap_joint(skeleton, x, y, snap=snap)
     side = choose_side(skeleton, first, tx, ty)
@@ -269,7 +392,28 @@ def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, 
 
 
 def tangent_direction(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> np.ndarray:
-    """Unit vector from the point along the side's edge (chord to the first sample clearly away from it)."""
+    """The unit vector from the point along the side's edge.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton.
+    point : SkeletonPoint
+        The joint.
+    side : Side
+        The side.
+
+    Returns
+    -------
+    ndarray (2,)
+        The direction of the chord to the edge's first sample clearly away from the point (or to the side's
+        far node).
+
+    Raises
+    ------
+    DeformationError
+        When the side has zero length.
+    """
     part = _edge_part(skeleton, point, side)[:, :2]
     rel = part - (point.x, point.y)
     dist = np.hypot(rel[:, 0], rel[:, 1])

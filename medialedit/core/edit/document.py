@@ -1,8 +1,10 @@
 """The edit document: a figure (from an image or drawn by hand), its skeleton, and the rotations applied.
 
-Every state (figure + full skeleton) is kept, so undo and redo restore exactly the earlier objects, with no
-re-computation and no drift. Sessions are JSON files holding what is needed to replay the edits: the source
-image's path and SHA-256 checksum (or the hand-drawn polygon), the mask options and the operations.
+Every state's figure is kept, so undo and redo restore exactly the earlier figure objects, with no drift; the
+skeletons of the last few states are kept too, the others are built again from their figure on demand (the same
+arrays: see :mod:`medialedit.core.edit.history`), so a long session stays small. Sessions are JSON files holding
+what is needed to replay the edits: the source image's path and SHA-256 checksum (or the hand-drawn polygon),
+the mask options and the operations (read and checked in :mod:`medialedit.core.edit.session`).
 
 Coordinates are image coordinates (x = column, y = row, pixel centres at integers); angles in degrees,
 positive = counter-clockwise as seen on screen.
@@ -11,80 +13,51 @@ positive = counter-clockwise as seen on screen.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
-import json
-import math
 import os
-from dataclasses import dataclass
-from pathlib import Path
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from shapely.errors import GEOSException
 
 from medialedit.core.deform import Cut, check_angle, cut_fragment, resolve_joint
-from medialedit.core.errors import DeformationError, MedialEditError, SessionError
-from medialedit.core.files import write_text_atomic
-from medialedit.core.medial.skeleton import Skeleton, build_skeleton
-from medialedit.core.shape.figure import Figure, figure_from_points
-from medialedit.core.shape.geometry import wrap_angle
+from medialedit.core.edit import session as _session
+from medialedit.core.edit.history import Rotation, SkeletonCell, SkeletonKeeper, Step, undoing_step
+from medialedit.core.edit.session import CANVAS_MARGIN, MIN_CANVAS, SESSION_FORMAT, SESSION_VERSION, drawn_canvas
+from medialedit.core.errors import DeformationError
+from medialedit.core.medial import Skeleton, build_skeleton
+from medialedit.core.shape import Figure, figure_from_points, wrap_angle
 
 if TYPE_CHECKING:
-    from medialedit.core.raster.image import MaskOptions, SourceImage
+    from medialedit.core.raster import MaskOptions, SourceImage
 
-#: Format name and the newest session format version this code reads and writes.
-SESSION_FORMAT = "medialedit-session"
-SESSION_VERSION = 1
-#: Smallest canvas (px) given to a drawn polygon without an image, and its margin around the polygon.
-MIN_CANVAS = 256
-CANVAS_MARGIN = 32
-
-
-@dataclass(frozen=True)
-class Rotation:
-    """One rotation as the user gave it: joint near (x, y), the side holding the skeleton point nearest
-    (tx, ty), turned by ``angle`` degrees (screen counter-clockwise). Raises :class:`DeformationError` for
-    NaN, infinite or non-numeric values."""
-
-    x: float
-    y: float
-    tx: float
-    ty: float
-    angle: float
-
-    def __post_init__(self) -> None:
-        for name in ("x", "y", "tx", "ty", "angle"):
-            value = getattr(self, name)
-            try:
-                number = float(value)
-            except (TypeError, ValueError):
-                raise DeformationError(f"rotation {name} must be a number, got {value!r}") from None
-            if not math.isfinite(number):
-                raise DeformationError(f"rotation {name} must be a finite number, got {value!r}")
-            object.__setattr__(self, name, number)
-
-    def as_dict(self) -> dict[str, float]:
-        return {"x": self.x, "y": self.y, "tx": self.tx, "ty": self.ty, "angle": self.angle}
-
-
-@dataclass(frozen=True)
-class Step:
-    """One applied rotation and what it produced: the cut of the previous figure, the angle (in (-180, 180]),
-    and the new figure with its rebuilt skeleton. Rendering maps pixels back through the steps."""
-
-    rotation: Rotation
-    cut: Cut
-    angle: float
-    figure: Figure
-    skeleton: Skeleton
 
 
 class EditDocument:
     """A figure with its full skeleton and its history of rotations.
 
-    Attributes: ``source`` (the :class:`SourceImage` or ``None``), ``mask_options``, ``mask`` ((H, W) bool of
-    the source, or ``None``), ``drawn`` (the hand-drawn polygon (N, 2) or ``None``), ``size`` (width,
-    height) of the canvas. ``figure``, ``skeleton`` and ``operations`` follow undo and redo.
+    Usually made by :meth:`from_image`, :meth:`from_polygon` or :meth:`load_session`. :attr:`figure`,
+    :attr:`skeleton` and :attr:`operations` follow undo and redo; the other attributes are fixed.
+
+    Parameters
+    ----------
+    figure : Figure
+        The initial figure.
+    skeleton : Skeleton
+        Its full skeleton.
+    size : (int, int)
+        The canvas (width, height) in pixels.
+    source : SourceImage or None, default None
+        The image the figure was traced from.
+    mask_options : MaskOptions or None, default None
+        The options the mask was made with.
+    mask : ndarray (H, W) bool or None, default None
+        The source's figure mask.
+    drawn : ndarray (N, 2) or None, default None
+        The hand-drawn polygon, for a document without an image.
+    dropped_pixels, filled_pixels : int, default 0
+        The mask pixels the traced figure leaves out or adds (see
+        :class:`~medialedit.core.raster.boundary.Boundary`).
     """
 
     def __init__(
@@ -107,33 +80,61 @@ class EditDocument:
         self.size = (int(size[0]), int(size[1]))
         self.dropped_pixels = int(dropped_pixels)
         self.filled_pixels = int(filled_pixels)
-        self._initial = (figure, skeleton)
+        self._initial = SkeletonCell(figure, skeleton, strong=True)
+        # the skeletons used last, kept alive (the steps hold theirs weakly: see medialedit.core.edit.history)
+        self._keeper = SkeletonKeeper()
         self._steps: list[Step] = []
         self._applied = 0
         # the last cut made, for the skeleton it was made on (a drag's release applies the same cut)
-        self._preview: tuple[Skeleton, tuple, Cut] | None = None
+        self._preview: tuple[Skeleton, tuple[float, ...], Cut] | None = None
         #: caches of derived pictures (background fill, ...), owned by medialedit.core.output.render
         self.render_cache: dict[str, Any] = {}
+        #: the ObjectReport of the mask (specks left out, object picked; medialedit.core.raster.objects) or None
+        self.objects: Any = None
 
     # ------------------------------------------------------------------ construction
     @classmethod
     def from_image(
-        cls, path: str | os.PathLike, mask_options: MaskOptions | None = None, *, max_pixels: int | None = None
+        cls, path: str | os.PathLike, mask_options: MaskOptions | None = None, *, max_pixels: int | None = None,
+        progress: Callable[[float], None] | None = None,
     ) -> EditDocument:
         """Read the image at ``path``, mask it, trace its boundary and build the skeleton.
 
-        ``max_pixels`` overrides :func:`read_image`'s limit. Raises :class:`ImageError`, :class:`FigureError`
-        or :class:`SkeletonError` from those stages.
-        """
-        from medialedit.core.raster.boundary import trace_boundary
-        from medialedit.core.raster.image import MaskOptions, read_image
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The image file.
+        mask_options : MaskOptions or None, default None
+            How to mask it; None: the defaults.
+        max_pixels : int or None, default None
+            Overrides :func:`~medialedit.core.raster.image.read_image`'s pixel limit when given.
+        progress : callable or None, default None
+            Called with the fraction done (0 to 1) after each stage; an exception it raises (a cancellation)
+            stops the work there.
 
+        Returns
+        -------
+        EditDocument
+            A document with no rotations yet.
+
+        Raises
+        ------
+        ImageError, FigureError, SkeletonError
+            From the reading, tracing and skeleton stages.
+        """
+        from medialedit.core.raster import MaskOptions, read_image, trace_boundary
+
+        report = progress if progress is not None else (lambda _fraction: None)
         options = mask_options if mask_options is not None else MaskOptions()
         source = read_image(str(path)) if max_pixels is None else read_image(str(path), max_pixels=max_pixels)
-        mask = options.apply(source)
+        report(0.3)
+        mask, objects = options.apply_report(source)
+        report(0.4)
         boundary = trace_boundary(mask)
+        report(0.55)
         skeleton = build_skeleton(boundary.figure)
-        return cls(
+        report(1.0)
+        doc = cls(
             boundary.figure,
             skeleton,
             size=(source.width, source.height),
@@ -143,42 +144,67 @@ class EditDocument:
             dropped_pixels=boundary.dropped_pixels,
             filled_pixels=int(getattr(boundary, "filled_pixels", 0)),
         )
+        if objects.components is None:
+            objects = dataclasses.replace(objects, components=int(boundary.components))
+        doc.objects = objects
+        return doc
 
     @classmethod
-    def from_polygon(cls, points: np.ndarray | list, size: tuple[int, int] | None = None) -> EditDocument:
-        """A document on a hand-drawn polygon (N, 2) in canvas coordinates; ``size`` (width, height) of the
-        blank canvas, by default the polygon's extent plus a margin (at least ``MIN_CANVAS`` px a side).
+    def from_polygon(
+        cls, points: np.ndarray | list, size: tuple[int, int] | None = None, *, max_pixels: int | None = None
+    ) -> EditDocument:
+        """A document on a hand-drawn polygon, without an image.
 
-        Raises :class:`FigureError` for an unusable polygon (see ``figure_from_points``).
+        Parameters
+        ----------
+        points : array_like (N, 2)
+            The polygon's vertices in canvas coordinates.
+        size : (int, int) or None, default None
+            The blank canvas (width, height); None: the polygon's extent plus :data:`CANVAS_MARGIN`, at least
+            :data:`MIN_CANVAS` px a side.
+        max_pixels : int or None, default None
+            The limit on the canvas's width x height; None: the images' limit,
+            :data:`~medialedit.core.raster.image.MAX_PIXELS`.
+
+        Returns
+        -------
+        EditDocument
+            A document with no rotations yet.
+
+        Raises
+        ------
+        FigureError
+            For an unusable polygon (see :func:`~medialedit.core.shape.figure.figure_from_points`).
+        DeformationError
+            For a canvas size that is not positive, or above the pixel limit.
         """
         figure = figure_from_points(points)
-        drawn = np.asarray(points, dtype=float).copy()
-        if size is None:
-            minx, miny, maxx, maxy = figure.bounds
-            size = (
-                max(MIN_CANVAS, math.ceil(max(maxx, 0.0)) + CANVAS_MARGIN),
-                max(MIN_CANVAS, math.ceil(max(maxy, 0.0)) + CANVAS_MARGIN),
-            )
-        w, h = (int(v) for v in size)
-        if w < 1 or h < 1:
-            raise DeformationError(f"the canvas size must be positive, got {w} x {h}")
-        return cls(figure, build_skeleton(figure), size=(w, h), drawn=drawn)
+        size = drawn_canvas(figure, size, max_pixels)
+        return cls(figure, build_skeleton(figure), size=size, drawn=np.asarray(points, dtype=float).copy())
 
     # ------------------------------------------------------------------ state
     @property
     def figure(self) -> Figure:
-        return self._steps[self._applied - 1].figure if self._applied else self._initial[0]
+        """The current figure (after the applied rotations)."""
+        return self._cell().figure
 
     @property
     def skeleton(self) -> Skeleton:
-        return self._steps[self._applied - 1].skeleton if self._applied else self._initial[1]
+        """The full skeleton of the current figure (built again when it is not among the last few used)."""
+        return self._keeper.hold(self._cell().skeleton())
+
+    def _cell(self) -> SkeletonCell:
+        """The current figure with its skeleton on demand."""
+        return self._steps[self._applied - 1].cell if self._applied else self._initial
 
     @property
     def initial_figure(self) -> Figure:
-        return self._initial[0]
+        """The figure before any rotation."""
+        return self._initial.figure
 
     @property
     def operations(self) -> tuple[Rotation, ...]:
+        """The applied rotations in order (what a session stores)."""
         return tuple(s.rotation for s in self._steps[: self._applied])
 
     @property
@@ -188,22 +214,46 @@ class EditDocument:
 
     @property
     def can_undo(self) -> bool:
+        """Whether a rotation is applied that :meth:`undo` would take back."""
         return self._applied > 0
 
     @property
     def can_redo(self) -> bool:
+        """Whether an undone rotation is there for :meth:`redo`."""
         return self._applied < len(self._steps)
 
     # ------------------------------------------------------------------ editing
-    def begin_preview(self, x: float, y: float, tx: float, ty: float) -> Cut:
-        """The cut that :meth:`apply` would make for a rotation at (x, y) towards (tx, ty); its
-        ``figure_at(angle)`` is the fast preview. Raises like :meth:`apply`; the document does not change."""
+    def begin_preview(self, x: float, y: float, tx: float, ty: float, snap: float = 4.0) -> Cut:
+        """The cut that :meth:`apply` would make for a rotation at (x, y) towards (tx, ty).
+
+        Its ``figure_at(angle)`` is the fast preview. The document does not change; the last cut is kept, so
+        the :meth:`apply` that ends a drag does not cut again.
+
+        Parameters
+        ----------
+        x, y : float
+            The click that names the joint, in pixels.
+        tx, ty : float
+            The target that names the side.
+        snap : float, default 4.0
+            The snap radius of the joint search (see :class:`Rotation`).
+
+        Returns
+        -------
+        Cut
+            The cut of the current figure.
+
+        Raises
+        ------
+        SkeletonError, DeformationError
+            As :meth:`apply` does.
+        """
         skeleton = self.skeleton
-        key = (float(x), float(y), float(tx), float(ty))
+        key = (float(x), float(y), float(tx), float(ty), float(snap))
         cached = self._preview
         if cached is not None and cached[0] is skeleton and cached[1] == key:
             return cached[2]
-        joint = resolve_joint(skeleton, x, y, tx, ty)
+        joint = resolve_joint(skeleton, x, y, tx, ty, snap=float(snap))
         try:
             cut = cut_fragment(skeleton, joint)
         except GEOSException as err:
@@ -211,25 +261,51 @@ class EditDocument:
         self._preview = (skeleton, key, cut)
         return cut
 
-    def apply(self, rotation: Rotation) -> None:
+    def apply(self, rotation: Rotation) -> bool:
         """Snap the joint, choose the side, rotate, rebuild the skeleton, and record the step.
 
-        Any redo history is dropped. On refusal (a :class:`MedialEditError`) the document stays exactly as it
-        was.
+        This is what "apply" means everywhere in medialedit (see the glossary in docs/architecture.md). Any
+        redo history is dropped. A turn by 0 degrees (or a whole turn) is a no-op, not a step. A rotation that
+        undoes the last step (its click in that step's joint disk, its target on the part that step turned, the
+        opposite angle) turns that part back around the same joint: the figure and skeleton before that step
+        come back exactly, and the picture renders as it was.
+
+        Parameters
+        ----------
+        rotation : Rotation
+            The rotation.
+
+        Returns
+        -------
+        bool
+            True when a step was recorded, False for a zero turn (nothing changed).
+
+        Raises
+        ------
+        SkeletonError, DeformationError
+            When the click is far from the skeleton or the rotation is refused; the document then stays
+            exactly as it was.
         """
         if not isinstance(rotation, Rotation):
             raise DeformationError("apply() needs a Rotation")
-        angle = check_angle(rotation.angle)
-        cut = self.begin_preview(rotation.x, rotation.y, rotation.tx, rotation.ty)
-        try:
-            figure = cut.result(angle)
-            skeleton = build_skeleton(figure)
-        except GEOSException as err:
-            raise DeformationError(f"the rotation at ({rotation.x:.1f}, {rotation.y:.1f}) failed: {err}") from None
-        step = Step(rotation, cut, wrap_angle(angle), figure, skeleton)
+        angle = wrap_angle(check_angle(rotation.angle))
+        if angle == 0.0:
+            return False
+        step = undoing_step(self._steps[: self._applied], self._initial, rotation, angle)
+        if step is None:
+            cut = self.begin_preview(rotation.x, rotation.y, rotation.tx, rotation.ty, rotation.snap)
+            try:
+                figure = cut.result(angle)
+                skeleton = build_skeleton(figure)
+            except GEOSException as err:
+                raise DeformationError(
+                    f"the rotation at ({rotation.x:.1f}, {rotation.y:.1f}) failed: {err}"
+                ) from None
+            step = Step(rotation, cut, angle, figure, self._keeper.hold(skeleton))
         del self._steps[self._applied :]
         self._steps.append(step)
         self._applied += 1
+        return True
 
     def undo(self) -> None:
         """Go back one rotation (no-op at the start)."""
@@ -241,131 +317,82 @@ class EditDocument:
         if self._applied < len(self._steps):
             self._applied += 1
 
+    def snapshot(self) -> EditDocument:
+        """A copy to change while this document is read elsewhere (e.g. rendered on another thread).
+
+        The copy shares everything immutable (source, mask, figures, skeletons, the steps) and has its own
+        history list and render caches, so :meth:`apply`, :meth:`undo` and :meth:`redo` on it leave this
+        document as it is. It is cheap: no geometry is copied.
+
+        Returns
+        -------
+        EditDocument
+            The copy, in the same state (the same figure, skeleton and operations, and the same redo steps).
+        """
+        twin = object.__new__(type(self))
+        twin.__dict__.update(self.__dict__)
+        twin._steps = list(self._steps)
+        twin._keeper = self._keeper.copy()
+        # a list of the items first: another thread may add to the cache meanwhile (copying is then still whole)
+        items = list(self.render_cache.items())
+        twin.render_cache = {k: dict(v) if isinstance(v, dict) else v for k, v in items}
+        return twin
+
     # ------------------------------------------------------------------ sessions
     def session_dict(self) -> dict[str, Any]:
-        """The session as a JSON-ready dict (see :meth:`save_session`)."""
-        source = None
-        if self.source is not None and self.source.path is not None:
-            source = {"path": str(Path(self.source.path).resolve()), "sha256": _sha256(self.source.path)}
-        return {
-            "format": SESSION_FORMAT,
-            "version": SESSION_VERSION,
-            "size": list(self.size),
-            "source": source,
-            "mask_options": self.mask_options.to_dict() if self.mask_options is not None else None,
-            "drawn": self.drawn.tolist() if self.drawn is not None else None,
-            "operations": [op.as_dict() for op in self.operations],
-        }
+        """The session as a JSON-ready dict (see :meth:`save_session`).
+
+        Returns
+        -------
+        dict
+            Format name and version, canvas size, source (absolute path and SHA-256) or drawn polygon, mask
+            options and operations.
+        """
+        return _session.session_dict(self)
 
     def save_session(self, path: str | os.PathLike) -> None:
-        """Write the session as JSON, atomically. The source path is stored absolute and relative to the
-        session's folder; loading tries the relative one first (a moved folder still works)."""
-        data = self.session_dict()
-        if self.source is None and self.drawn is None:
-            raise SessionError("this document has neither a source image file nor a drawn polygon to save")
-        if data["source"] is not None:
-            folder = Path(path).resolve().parent
-            data["source"]["relative"] = os.path.relpath(data["source"]["path"], folder)
-        write_text_atomic(path, json.dumps(data, indent=1) + "\n")
+        """Write the session as JSON, atomically.
+
+        The source path is stored absolute and relative to the session's folder; loading tries the relative
+        one first (a moved folder still works).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The session file.
+
+        Raises
+        ------
+        SessionError
+            When the document has neither a source image file nor a drawn polygon.
+        MedialEditError
+            When the file cannot be written.
+        """
+        _session.save_session(self, path)
 
     @classmethod
-    def load_session(cls, path: str | os.PathLike) -> EditDocument:
-        """Read a session file and replay it. Raises :class:`SessionError` for an unreadable, broken or newer
-        file, a missing or changed source image, or an operation that cannot be replayed."""
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as err:
-            raise SessionError(f"cannot read session {path}: {getattr(err, 'strerror', None) or err}") from None
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as err:
-            raise SessionError(f"session {path} is not valid JSON (line {err.lineno}): {err.msg}") from None
-        try:
-            return cls._from_session_dict(data, Path(path))
-        except SessionError:
-            raise
-        except MedialEditError as err:
-            raise SessionError(f"session {path}: {err}") from None
+    def load_session(cls, path: str | os.PathLike, *, max_pixels: int | None = None) -> EditDocument:
+        """Read a session file and replay it.
 
-    @classmethod
-    def _from_session_dict(cls, data: Any, path: Path) -> EditDocument:
-        if not isinstance(data, dict) or data.get("format") != SESSION_FORMAT:
-            raise SessionError(f"{path} is not a medialedit session file")
-        version = data.get("version")
-        if not isinstance(version, int) or isinstance(version, bool) or version < 1:
-            raise SessionError(f"session {path} has a broken format version: {version!r}")
-        if version > SESSION_VERSION:
-            raise SessionError(
-                f"session {path} has format version {version}, newer than this medialedit reads "
-                f"({SESSION_VERSION}): update medialedit"
-            )
-        ops = data.get("operations")
-        if not isinstance(ops, list):
-            raise SessionError(f"session {path} has no list of operations")
-        rotations = []
-        for i, op in enumerate(ops):
-            if not isinstance(op, dict) or set(op) != {"x", "y", "tx", "ty", "angle"}:
-                raise SessionError(f"session {path}: operation {i + 1} is broken")
-            if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in op.values()):
-                raise SessionError(f"session {path}: operation {i + 1} has a non-numeric value")
-            rotations.append(Rotation(**op))
-        source, drawn = data.get("source"), data.get("drawn")
-        if source is not None:
-            doc = cls.from_image(_find_source(source, path), _mask_options(data.get("mask_options"), path))
-        elif drawn is not None:
-            size = data.get("size")
-            if not (isinstance(size, list) and len(size) == 2 and all(isinstance(v, int) for v in size)):
-                raise SessionError(f"session {path} has a broken canvas size")
-            doc = cls.from_polygon(drawn, size=(size[0], size[1]))
-        else:
-            raise SessionError(f"session {path} has neither a source image nor a drawn polygon")
-        for i, rotation in enumerate(rotations):
-            try:
-                doc.apply(rotation)
-            except MedialEditError as err:
-                raise SessionError(f"session {path}: operation {i + 1} cannot be replayed: {err}") from None
-        return doc
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The session file: a regular file of at most :data:`~medialedit.core.edit.session.MAX_SESSION_BYTES` bytes.
+        max_pixels : int or None, default None
+            The limit on the source image's or the drawn canvas's pixels; None: the images' default limit.
+
+        Returns
+        -------
+        EditDocument
+            The document with every operation of the session applied.
+
+        Raises
+        ------
+        SessionError
+            For an unreadable, oversized, broken or newer file, a missing or changed source image, or an
+            operation that cannot be replayed.
+        """
+        return _session.load_session(cls, path, max_pixels)
 
 
-def _sha256(path: str | os.PathLike) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
-def _find_source(source: Any, session: Path) -> str:
-    """The source image file of a session, checked against its stored checksum."""
-    if not isinstance(source, dict) or not isinstance(source.get("sha256"), str):
-        raise SessionError(f"session {session} has a broken source entry")
-    candidates = []
-    if isinstance(source.get("relative"), str):
-        candidates.append(session.resolve().parent / source["relative"])
-    if isinstance(source.get("path"), str):
-        candidates.append(Path(source["path"]))
-    existing = [c for c in candidates if c.is_file()]
-    if not existing:
-        name = source.get("path") or source.get("relative")
-        raise SessionError(f"session {session}: the source image {name} is missing")
-    for candidate in existing:
-        if _sha256(candidate) == source["sha256"]:
-            return str(candidate)
-    raise SessionError(
-        f"session {session}: the source image {existing[0]} has changed since the session was saved "
-        "(checksum mismatch)"
-    )
-
-
-def _mask_options(value: Any, session: Path) -> MaskOptions:
-    from medialedit.core.raster.image import MaskOptions
-
-    if value is None:
-        return MaskOptions()
-    names = {f.name for f in dataclasses.fields(MaskOptions)}
-    if not isinstance(value, dict) or not set(value) <= names:
-        raise SessionError(f"session {session} has broken mask options")
-    try:
-        return MaskOptions.from_dict(value)
-    except MedialEditError as err:
-        raise SessionError(f"session {session} has broken mask options: {err}") from None
+__all__ = ["CANVAS_MARGIN", "MIN_CANVAS", "SESSION_FORMAT", "SESSION_VERSION", "EditDocument", "Rotation", "Step"]

@@ -31,6 +31,16 @@ def check_skeleton(sk: Skeleton) -> None:
     absolute 1e-6 px); piece sites are (left, right) of the piece's direction; every sample lies in the figure;
     nodes of degree >= 3 touch >= 3 sites, all at the same distance; independent cycles = holes in each
     component, and one component per part of the figure.
+
+    Parameters
+    ----------
+    sk : Skeleton
+        The skeleton to check.
+
+    Raises
+    ------
+    SkeletonError
+        Naming the first check that fails.
     """
     _check_arrays(sk)
     _check_radii(sk)

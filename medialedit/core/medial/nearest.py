@@ -28,7 +28,7 @@ TREE_SPACING = 2.0
 class ChordTree(NamedTuple):
     """Helper points along every chord of a skeleton, for nearest-chord queries.
 
-    Attributes
+    Parameters
     ----------
     tree : cKDTree
         The helper points.

@@ -18,7 +18,22 @@ CHORD_TOLERANCE = 0.05
 
 
 def local_x(p: np.ndarray, origin: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Local x of points p (k, 2) in frames (origin, d) (k rows each)."""
+    """The local x of points in parabola frames, row by row.
+
+    Parameters
+    ----------
+    p : ndarray (k, 2)
+        The points.
+    origin : ndarray (k, 2)
+        The frames' origins (the feet of the foci on the directrices).
+    d : ndarray (k, 2)
+        The frames' unit directions along the directrices.
+
+    Returns
+    -------
+    ndarray (k,)
+        ``(p - origin) . d`` per row.
+    """
     return (p[:, 0] - origin[:, 0]) * d[:, 0] + (p[:, 1] - origin[:, 1]) * d[:, 1]
 
 
@@ -32,6 +47,22 @@ def chord_counts(xa: np.ndarray, xb: np.ndarray, h: np.ndarray, tol: float, hull
        circles of radius r, so the arc length between samples stays below sqrt(8 r_min tol), r_min the
        arc's smallest radius; the arc length of a step dx is at most dx * sqrt(1 + u^2), u the largest
        |x| / h on the arc.
+
+    Parameters
+    ----------
+    xa, xb : ndarray (k,)
+        The arcs' ends in local x.
+    h : ndarray (k,)
+        The foci's distances from their directrices.
+    tol : float
+        The promise, in pixels.
+    hull : bool, default False
+        Also keep promise 2.
+
+    Returns
+    -------
+    ndarray (k,) int64
+        The number of chords of each arc, at least 1.
     """
     dx = np.abs(xb - xa)
     m_chord = np.ceil(dx / np.sqrt(8.0 * h * tol))
@@ -53,12 +84,23 @@ def sample_arcs(
 
     Parameters
     ----------
-    p0, p1 : (k, 2) arc ends; focus : (k, 2); s0, s1 : (k, 2) the directrix segment; tol : chord deviation;
-    hull : also bound the notch filled by the hulls of consecutive circles (see :func:`chord_counts`).
+    p0, p1 : ndarray (k, 2)
+        The arc ends.
+    focus : ndarray (k, 2)
+        The foci (the point sites).
+    s0, s1 : ndarray (k, 2)
+        The ends of the directrix segments (the segment sites).
+    tol : float
+        The largest chord deviation, in pixels.
+    hull : bool, default False
+        Also bound the notch filled by the hulls of consecutive circles (see :func:`chord_counts`).
 
     Returns
     -------
-    counts : (k,) number of samples of each arc (chords + 1); xy : (sum(counts), 2) the samples, arc by arc.
+    counts : ndarray (k,) int64
+        The number of samples of each arc (chords + 1).
+    xy : ndarray (sum(counts), 2)
+        The samples, arc by arc.
     """
     origin, d, n, h = parabola_frame(focus, s0, s1)
     xa = local_x(p0, origin, d)
@@ -85,6 +127,24 @@ def project_on_arc(
 
     Solves the cubic x^3 + (3 h^2 - 2 h qy) x - 2 h^2 qx = 0 (the derivative of the squared distance) in the
     arc's local frame and compares its real roots inside the arc with the two ends.
+
+    Parameters
+    ----------
+    q : ndarray (2,)
+        The query point.
+    p0, p1 : ndarray (2,)
+        The arc's ends.
+    focus : ndarray (2,)
+        Its focus (the point site).
+    s0, s1 : ndarray (2,)
+        The ends of its directrix segment (the segment site).
+
+    Returns
+    -------
+    point : ndarray (2,)
+        The nearest point of the arc.
+    t : float
+        Its position, 0 at ``p0`` and 1 at ``p1``, linear in local x.
     """
     origin, d, n, h = (a[0] for a in parabola_frame(focus[None], s0[None], s1[None]))
     rel = q - origin

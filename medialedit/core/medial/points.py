@@ -13,9 +13,22 @@ import numpy as np
 class SkeletonPoint:
     """A point of the skeleton: a node, or a point inside an edge.
 
-    ``x, y`` in pixels, ``r`` the radius of its maximal circle, ``node`` the node number when it is a node,
-    ``edge`` and ``piece`` when it lies inside an edge, ``distance`` from the query point, ``tangents`` (K, 2)
-    the points where its circle touches the boundary (feet of the perpendiculars onto ``sites``).
+    Parameters
+    ----------
+    x, y : float
+        The point, in pixels.
+    r : float
+        The radius of its maximal circle.
+    node : int or None
+        The node number when it is a node.
+    edge, piece : int or None
+        The edge and piece it lies inside, when it is not a node.
+    distance : float
+        Its distance from the query point that found it.
+    tangents : ndarray (K, 2)
+        The points where its circle touches the boundary (the feet of the perpendiculars onto ``sites``).
+    sites : tuple of int
+        The sites its circle touches.
     """
 
     x: float
@@ -48,10 +61,20 @@ class SkeletonPoint:
 class Side:
     """A direction to leave a skeleton point: along ``edge`` towards node ``towards``.
 
-    ``sites`` are the two sites generating the piece at the point on that side, ordered (left, right) as seen
-    travelling in this direction in (x, y) numbers (on screen, with y down, left and right swap); ``tangents``
-    are the feet of the perpendiculars from the point onto them, in the same order. ``forward`` is True when
-    the direction follows the edge's samples (from u to v); it tells the two directions of a loop edge apart.
+    Parameters
+    ----------
+    edge : int
+        The edge followed.
+    towards : int
+        The node the side leads to.
+    sites : (int, int)
+        The two sites generating the piece at the point on that side, ordered (left, right) as seen travelling
+        in this direction in (x, y) numbers (on screen, with y down, left and right swap).
+    tangents : ndarray (2, 2)
+        The feet of the perpendiculars from the point onto ``sites``, in the same order.
+    forward : bool, default True
+        True when the direction follows the edge's samples (from u to v); it tells the two directions of a
+        loop edge apart.
     """
 
     edge: int
@@ -73,11 +96,18 @@ class Side:
 
 @dataclass(frozen=True, eq=False)
 class Walk:
-    """The depth-first walk of method.md step 3.3 (the fragment cut off at a point on one side).
+    """The depth-first walk of docs/method.md step 3.3 (the fragment cut off at a point on one side).
 
-    ``edges``: whole edges of the fragment; ``partial_edge``: the edge the point lies inside, when it does (only
-    its part on the side's end belongs to the fragment); ``nodes``: the nodes reached (the point's own node is
-    not among them); ``returned``: the walk came back to the point (it lies on a loop around a hole).
+    Parameters
+    ----------
+    edges : ndarray (k,) int
+        The whole edges of the fragment.
+    partial_edge : int or None
+        The edge the point lies inside, when it does (only its part on the side's end belongs to the fragment).
+    nodes : ndarray int
+        The nodes reached (the point's own node is not among them).
+    returned : bool
+        The walk came back to the point (it lies on a loop around a hole).
     """
 
     edges: np.ndarray

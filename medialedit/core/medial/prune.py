@@ -1,4 +1,4 @@
-"""Pruning (regularization) of the skeleton, for display and picking only (method.md, step 2, **Rule**).
+"""Pruning (regularization) of the skeleton, for display and picking only (docs/method.md, step 2, **Rule**).
 
 End branches are removed one after another (outside in, see below) while removing one moves the union of circles by
 less than ``eps`` pixels in the Hausdorff sense. The full skeleton is never changed: :func:`prune` only returns
@@ -21,8 +21,12 @@ cut (their edges are never end edges).
 from __future__ import annotations
 
 import heapq
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from medialedit.core.medial.skeleton import Skeleton
 
 
 def _protrusion(points: np.ndarray, centre: np.ndarray, radius: float) -> float:
@@ -31,14 +35,21 @@ def _protrusion(points: np.ndarray, centre: np.ndarray, radius: float) -> float:
     return max(0.0, float(d.max()))
 
 
-def prune(skeleton, eps: float = 1.5) -> np.ndarray:
-    """The edges shown after pruning: (E,) bool, True = kept. Never modifies ``skeleton``.
+def prune(skeleton: Skeleton, eps: float = 1.5) -> np.ndarray:
+    """The edges shown after pruning. Never modifies ``skeleton``.
 
     Parameters
     ----------
-    skeleton : a :class:`~medialedit.core.medial.skeleton.Skeleton`.
-    eps : pixels; end branches whose removal moves the union of circles by less than this (by the bound in
+    skeleton : Skeleton
+        The full skeleton.
+    eps : float, default 1.5
+        In pixels: end branches whose removal moves the union of circles by less than this (by the bound in
         the module docstring) are removed, one after another. ``eps <= 0`` keeps everything.
+
+    Returns
+    -------
+    ndarray (E,) bool
+        True = edge shown.
     """
     E = skeleton.n_edges
     if eps <= 0 or E == 0:

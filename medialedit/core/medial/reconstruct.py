@@ -14,12 +14,19 @@ Coordinates are pixels, x = column, y = row.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 from skimage.draw import polygon as draw_polygon
 
 from medialedit.core.medial.parabola import sample_arcs
 from medialedit.core.shape import normalize_figure
+
+if TYPE_CHECKING:
+    from medialedit.core.medial.skeleton import Skeleton
 
 #: Largest gap between a circle and its polygon (px).
 CHORD_ERROR = 0.02
@@ -138,15 +145,26 @@ def _edge_mask(edges, E: int) -> np.ndarray:
     return mask
 
 
-def reconstruct(skeleton, edges=None):
+def reconstruct(skeleton: Skeleton, edges: np.ndarray | Sequence[int] | None = None) -> BaseGeometry:
     """The union of the circles along the skeleton, as a figure (pixels).
 
     Parameters
     ----------
-    skeleton : a :class:`~medialedit.core.medial.skeleton.Skeleton`.
-    edges : None (all edges), an (E,) bool mask (such as :func:`medialedit.core.medial.prune.prune`'s) or edge numbers.
+    skeleton : Skeleton
+        The skeleton.
+    edges : ndarray or sequence of int, optional
+        None (all edges), an (E,) bool mask (such as :func:`medialedit.core.medial.prune.prune`'s) or edge
+        numbers.
 
-    Returns an empty Polygon when no edge is chosen (or only circles of radius 0).
+    Returns
+    -------
+    BaseGeometry
+        The figure; an empty Polygon when no edge is chosen (or only circles of radius 0).
+
+    References
+    ----------
+    .. [1] L. M. Mestetskii, "Continuous morphology of binary images: figures, skeletons, circulars",
+       Fizmatlit, 2009 (in Russian): a figure is the union of its maximal inscribed circles.
     """
     polys = circle_pieces(skeleton, edges)
     if not len(polys):

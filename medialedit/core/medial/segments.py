@@ -83,7 +83,11 @@ def _ring_area2(xy: np.ndarray) -> int:
 
 def _from_integer_polygons(polys: list[shapely.Polygon], scale: float) -> SegmentInput:
     """Rings of integer-valued polygons (scaled units) -> SegmentInput; orientation fixed, rings cleaned."""
-    verts, nxt, ring_ids, poly_ids, shapes = [], [], [], [], []
+    verts: list[np.ndarray] = []
+    nxt: list[np.ndarray] = []
+    ring_ids: list[np.ndarray] = []
+    poly_ids: list[np.ndarray] = []
+    shapes: list[shapely.Polygon] = []
     start = 0
     ring_no = 0
     for poly in polys:
@@ -217,17 +221,18 @@ def _split_at_touches(inp: SegmentInput) -> SegmentInput:
     valid polygons allow): Boost wants segments to meet at shared endpoints only. The figure is unchanged."""
     a, b = inp.segments()
     i, j, o1, o2, o3, o4 = _pair_orientations(a, b)
-    seg, pts = [], []
+    seg_parts: list[np.ndarray] = []
+    pts_parts: list[np.ndarray] = []
     for s_idx, o, p in (
         (i, o1, a[j]), (i, o2, b[j]), (j, o3, a[i]), (j, o4, b[i])
     ):
         inside = _strictly_inside(a[s_idx, 0], a[s_idx, 1], b[s_idx, 0], b[s_idx, 1], p[:, 0], p[:, 1], o)
-        seg.append(s_idx[inside])
-        pts.append(p[inside])
-    seg = np.concatenate(seg)
+        seg_parts.append(s_idx[inside])
+        pts_parts.append(p[inside])
+    seg = np.concatenate(seg_parts)
     if not len(seg):
         return inp
-    pts = np.concatenate(pts)
+    pts = np.concatenate(pts_parts)
     key, first = np.unique(np.column_stack([seg, pts]), axis=0, return_index=True)
     seg, pts = seg[first], pts[first]
     d = b[seg] - a[seg]

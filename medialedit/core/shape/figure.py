@@ -7,6 +7,8 @@ repeated vertices, no collinear vertices and no slivers (parts or holes under :d
 
 from __future__ import annotations
 
+from typing import TypeAlias
+
 import numpy as np
 import shapely
 from shapely.geometry import MultiPolygon, Polygon
@@ -20,15 +22,31 @@ MAX_COORDINATE = 1_000_000.0
 #: Parts and holes smaller than this many square pixels are dropped as numerical slivers.
 SLIVER_AREA = 1e-3
 
-Figure = Polygon | MultiPolygon
+#: A figure: a valid, oriented Polygon or MultiPolygon (see the module docstring).
+Figure: TypeAlias = Polygon | MultiPolygon
 
 
 def figure_from_points(points: np.ndarray | list) -> Figure:
     """The figure bounded by a hand-drawn closed polyline of points (N, 2), x = column, y = row.
 
     Repeated points are dropped, a self-intersecting outline is repaired (a bow-tie becomes two triangles),
-    collinear runs are merged. Raises :class:`FigureError` for fewer than three distinct points, NaN or
-    infinite coordinates, coordinates beyond :data:`MAX_COORDINATE`, or zero area.
+    collinear runs are merged.
+
+    Parameters
+    ----------
+    points : array_like (N, 2)
+        The polyline's points; the closing point may be repeated or left out.
+
+    Returns
+    -------
+    Figure
+        The normalized figure (see :func:`normalize_figure`).
+
+    Raises
+    ------
+    FigureError
+        For fewer than three distinct points, NaN or infinite coordinates, coordinates beyond
+        :data:`MAX_COORDINATE`, or zero area.
     """
     try:
         pts = np.asarray(points, dtype=float)
@@ -49,7 +67,20 @@ def figure_from_points(points: np.ndarray | list) -> Figure:
 def normalize_figure(geom: BaseGeometry) -> Figure:
     """``geom`` as a figure: valid, polygonal parts only, slivers dropped, collinear vertices removed, oriented.
 
-    Raises :class:`FigureError` when no area is left.
+    Parameters
+    ----------
+    geom : BaseGeometry
+        Any shapely geometry (an overlay's result, a drawn polygon, ...).
+
+    Returns
+    -------
+    Figure
+        The figure.
+
+    Raises
+    ------
+    FigureError
+        When no area is left.
     """
     if geom is None or geom.is_empty:
         raise FigureError("the figure is empty")
@@ -74,13 +105,36 @@ def normalize_figure(geom: BaseGeometry) -> Figure:
 
 
 def figure_covers(geom: BaseGeometry, x: float, y: float) -> bool:
-    """Whether the point (x, y) lies in the closed region ``geom`` (a figure or a part of one): a hit test."""
+    """Whether the point (x, y) lies in the closed region ``geom`` (a figure or a part of one): a hit test.
+
+    Parameters
+    ----------
+    geom : BaseGeometry
+        The region.
+    x, y : float
+        The point, in pixels.
+
+    Returns
+    -------
+    bool
+        True on the boundary too.
+    """
     return bool(shapely.intersects_xy(geom, float(x), float(y)))
 
 
 def figure_rings(figure: Figure) -> list[np.ndarray]:
-    """The rings of a figure as (n, 2) arrays without the repeated closing point, each outer ring
-    followed by its holes."""
+    """The rings of a figure, each outer ring followed by its holes.
+
+    Parameters
+    ----------
+    figure : Figure
+        The figure.
+
+    Returns
+    -------
+    list of ndarray (n, 2)
+        The rings without the repeated closing point.
+    """
     rings = []
     for part in shapely.get_parts(figure):
         rings.append(np.asarray(part.exterior.coords)[:-1])

@@ -18,6 +18,16 @@ def rotation_matrix(angle_deg: float) -> np.ndarray:
     """The 2x2 matrix ``A`` with ``A @ (x, y)`` turned by ``angle_deg`` counter-clockwise on screen.
 
     With y pointing down, that is ``[[cos, sin], [-sin, cos]]``: +x goes to (cos, -sin), up the screen.
+
+    Parameters
+    ----------
+    angle_deg : float
+        The angle in degrees, counter-clockwise on screen.
+
+    Returns
+    -------
+    ndarray (2, 2)
+        The rotation matrix in (x, y) numbers.
     """
     t = math.radians(angle_deg)
     c, s = math.cos(t), math.sin(t)
@@ -25,20 +35,64 @@ def rotation_matrix(angle_deg: float) -> np.ndarray:
 
 
 def rotate_points(points: np.ndarray, centre: tuple[float, float], angle_deg: float) -> np.ndarray:
-    """Points (..., 2) turned by ``angle_deg`` (screen counter-clockwise) around ``centre``."""
+    """Points turned by ``angle_deg`` (screen counter-clockwise) around ``centre``.
+
+    Parameters
+    ----------
+    points : (..., 2) array
+        The points (x, y) in pixels.
+    centre : (float, float)
+        The centre of the rotation.
+    angle_deg : float
+        The angle in degrees, counter-clockwise on screen.
+
+    Returns
+    -------
+    (..., 2) array
+        The turned points, as floats.
+    """
     pts = np.asarray(points, dtype=float)
     c = np.asarray(centre, dtype=float)
     return (pts - c) @ rotation_matrix(angle_deg).T + c
 
 
 def rotate_geometry(geom: BaseGeometry, centre: tuple[float, float], angle_deg: float) -> BaseGeometry:
-    """A shapely geometry turned by ``angle_deg`` (screen counter-clockwise) around ``centre``."""
+    """A shapely geometry turned by ``angle_deg`` (screen counter-clockwise) around ``centre``.
+
+    Parameters
+    ----------
+    geom : BaseGeometry
+        Any shapely geometry.
+    centre : (float, float)
+        The centre of the rotation.
+    angle_deg : float
+        The angle in degrees, counter-clockwise on screen.
+
+    Returns
+    -------
+    BaseGeometry
+        The turned geometry, of the same type.
+    """
     return shapely.transform(geom, lambda pts: rotate_points(pts, centre, angle_deg))
 
 
 def disk_segments(radius: float, chord_error: float = 0.05) -> int:
-    """How many sides a regular polygon inscribed in a circle of ``radius`` needs so that no point of the
-    circle is farther than ``chord_error`` from it (the sagitta ``r (1 - cos(pi / n))``)."""
+    """How many sides a regular polygon inscribed in a circle needs to stay within ``chord_error`` of it.
+
+    The largest distance of the circle from the polygon is the sagitta ``r (1 - cos(pi / n))``.
+
+    Parameters
+    ----------
+    radius : float
+        The circle's radius in pixels.
+    chord_error : float, default 0.05
+        The largest sagitta allowed, in pixels.
+
+    Returns
+    -------
+    int
+        The number of sides, at least 8.
+    """
     if radius <= chord_error:
         return 8
     n = math.pi / math.acos(1.0 - chord_error / radius)
@@ -49,6 +103,20 @@ def disk(centre: tuple[float, float], radius: float, chord_error: float = 0.05) 
     """The disk of ``radius`` around ``centre`` as an inscribed regular polygon with sagitta <= ``chord_error``.
 
     The polygon lies inside the true disk, so a disk inscribed in a figure stays inside it.
+
+    Parameters
+    ----------
+    centre : (float, float)
+        The disk's centre.
+    radius : float
+        Its radius in pixels.
+    chord_error : float, default 0.05
+        The largest sagitta allowed (see :func:`disk_segments`).
+
+    Returns
+    -------
+    Polygon
+        The inscribed regular polygon.
     """
     n = disk_segments(radius, chord_error)
     t = np.linspace(0.0, 2.0 * math.pi, n, endpoint=False)
