@@ -68,8 +68,9 @@ def _open_editor(argv: Sequence[str]) -> int:
         try:
             check_regular_file(path, MedialEditError, what="an image or session file")
         except MedialEditError as err:
-            sys.stderr.write(f"{PROG}: error: {_one_line(err)}\n")
-            return 2
+            from medialedit.gui.app import startup_error  # also in a box when started from a file manager
+
+            return startup_error(_one_line(err))
     from medialedit.gui.app import run_editor
 
     return run_editor(path)

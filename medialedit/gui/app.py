@@ -1,4 +1,9 @@
-"""Start the editor: ``run_editor(path)`` is what ``medialedit [FILE]`` calls."""
+"""Start the editor: ``run_editor(path)`` is what ``medialedit [FILE]`` calls.
+
+Before the QApplication exists, :func:`~medialedit.gui.startup.window_problem` checks that a window can open
+here (the platform plugin's system libraries, the display); when it cannot, one line on standard error names
+what to install, and the exit status is 2 (instead of Qt's abort, status 134).
+"""
 
 from __future__ import annotations
 
@@ -9,8 +14,10 @@ from pathlib import Path
 import numpy as np
 
 from medialedit.core.files import write_atomic
+from medialedit.gui.startup import qt_platform, window_problem
 
 REPO_EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+PROG = "medialedit"
 
 
 def default_example() -> str:
@@ -29,9 +36,40 @@ def default_example() -> str:
     return str(target)
 
 
+def cannot_open_window() -> bool:
+    """Say on standard error, in one line, why no window can open here; True when that is so."""
+    problem = window_problem()
+    if problem is None:
+        return False
+    sys.stderr.write(f"{PROG}: error: {problem}\n")
+    return True
+
+
+def startup_error(message: str) -> int:
+    """A start-up failure (``medialedit missing.png``): ``message`` on standard error and, when a window can
+    open (started from a file manager, standard error goes nowhere), in a message box too; returns 2.
+
+    Parameters
+    ----------
+    message : str
+        One line for the user.
+    """
+    sys.stderr.write(f"{PROG}: error: {message}\n")
+    # a box only on a real display: offscreen or minimal platforms have nobody to click it away
+    if qt_platform() in ("xcb", "wayland", "native") and window_problem() is None:
+        from PySide6.QtWidgets import QApplication, QMessageBox
+
+        app = QApplication.instance() or QApplication(sys.argv[:1])
+        app.setApplicationName(PROG)
+        QMessageBox.critical(None, PROG, message)
+    return 2
+
+
 def run_editor(path: str | None) -> int:
     """Open the editor window on ``path`` (an image or a saved session ``.json``), or on the default example
-    when ``path`` is None; returns the exit status of the event loop."""
+    when ``path`` is None; returns the exit status of the event loop (2 when no window can open here)."""
+    if cannot_open_window():
+        return 2
     from PySide6.QtWidgets import QApplication
 
     from medialedit.gui.window import APP_NAME, MainWindow
@@ -43,3 +81,6 @@ def run_editor(path: str | None) -> int:
     window.show()
     window.open_path(path if path is not None else default_example())
     return int(app.exec())
+
+
+__all__ = ["cannot_open_window", "default_example", "run_editor", "startup_error"]

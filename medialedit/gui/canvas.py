@@ -31,7 +31,7 @@ PICK_PIXELS = 10.0  # how near (screen pixels) the skeleton a click picks a join
 DRAG_PIXELS = 4.0  # how far (screen pixels) the mouse must move with the button down to start a drag
 ZOOM_STEP = 1.25
 MIN_SCALE, MAX_SCALE = 0.02, 200.0
-BLANK_SIZE = (512, 512)  # the sheet shown before anything is open (the core sizes a drawn figure's canvas)
+SHEET_LIMITS = (256, 4096)  # the smallest and largest side (px) of a new drawing's blank sheet
 
 
 class Canvas(QGraphicsView):
@@ -43,6 +43,7 @@ class Canvas(QGraphicsView):
     polygon_closed = Signal(object)  # (N, 2) vertices of a drawn polygon
     failed = Signal(str)  # a one-line message for the user (a message box)
     notice = Signal(str)  # a passing remark (the status bar)
+    zoom_changed = Signal(float)  # screen pixels per image pixel
 
     def __init__(self, model: ViewerModel, signals: ModelSignals, parent=None) -> None:
         super().__init__(parent)
@@ -63,7 +64,7 @@ class Canvas(QGraphicsView):
         self.viewport().setAcceptDrops(False)
 
         # a blank sheet to draw on when there is no image
-        self.paper_item = QGraphicsRectItem(QRectF(-0.5, -0.5, *BLANK_SIZE))
+        self.paper_item = QGraphicsRectItem(QRectF(-0.5, -0.5, *model.doc.blank_size))
         self.paper_item.setBrush(QBrush(QColor(255, 255, 255)))
         self.paper_item.setPen(QPen(Qt.PenStyle.NoPen))
         self.paper_item.setZValue(-1)
@@ -72,7 +73,7 @@ class Canvas(QGraphicsView):
         self.image_item.setOffset(-0.5, -0.5)  # pixel centres at integers
         self.image_item.setTransformationMode(Qt.TransformationMode.FastTransformation)
         self.outline_item = QGraphicsPathItem()
-        self.outline_item.setPen(cosmetic(OUTLINE, 1.5))
+        self.outline_item.setPen(cosmetic(OUTLINE, 1.5, ratio=self.devicePixelRatioF()))
         self.circles_item = CirclesLayer(model)
         self.full_item = SkeletonLayer(model, full=True)
         self.pruned_item = SkeletonLayer(model, full=False)
@@ -108,8 +109,11 @@ class Canvas(QGraphicsView):
         doc = self.model.document
         self.paper_item.setVisible(doc is None or doc.source is None)
         if doc is None:
+            sheet = QRectF(-0.5, -0.5, *self.model.doc.blank_size)
+            self.paper_item.setRect(sheet)
             self.outline_item.setPath(drawing.geometry_path(None))
-            self.scene().setSceneRect(QRectF(-0.5, -0.5, *BLANK_SIZE).adjusted(-64, -64, 64, 64))
+            w, h = self.model.doc.blank_size
+            self.scene().setSceneRect(sheet.adjusted(-w, -h, w, h))
             return
         self.paper_item.setRect(QRectF(-0.5, -0.5, *(int(v) for v in doc.size)))
         w, h = (int(v) for v in doc.size)
@@ -122,6 +126,7 @@ class Canvas(QGraphicsView):
         self.overlay.set_rect(rect.adjusted(-2 * w, -2 * h, 2 * w, 2 * h))
         self.scene().setSceneRect(rect.adjusted(-w, -h, w, h))
         self.outline_item.setPath(drawing.geometry_path(doc.figure))
+        self.outline_item.setPen(cosmetic(OUTLINE, 1.5, ratio=self.devicePixelRatioF()))
         self.overlay.rebuild_selection()
         self.viewport().update()
 
@@ -155,6 +160,16 @@ class Canvas(QGraphicsView):
         """Screen pixels per image pixel."""
         return float(self.transform().m11())
 
+    def sheet_size(self) -> tuple[int, int]:
+        """A blank sheet for a new drawing: the view's size in pixels at 100 % (within :data:`SHEET_LIMITS`)."""
+        lo, hi = SHEET_LIMITS
+        vp = self.viewport().size()
+        return (min(hi, max(lo, vp.width() - 16)), min(hi, max(lo, vp.height() - 16)))
+
+    def actual_size(self) -> None:
+        """Zoom to 100 % (one image pixel per screen pixel), about the centre of the view."""
+        self.zoom(1.0 / max(self.scale_factor(), 1e-9))
+
     def zoom(self, factor: float, around: QPointF | None = None) -> None:
         """Zoom by ``factor`` (within limits), keeping the image point under viewport position ``around`` (by
         default the centre of the view) where it is."""
@@ -166,12 +181,14 @@ class Canvas(QGraphicsView):
         self.scale(factor, factor)
         moved = QPointF(self.mapFromScene(fixed)) - pos
         self._pan_by(moved * -1.0)
+        self.zoom_changed.emit(self.scale_factor())
 
     def fit(self) -> None:
         """Fit the image (or the blank sheet) to the window."""
         doc = self.model.document
-        w, h = BLANK_SIZE if doc is None else (int(v) for v in doc.size)
+        w, h = self.model.doc.blank_size if doc is None else (int(v) for v in doc.size)
         self.fitInView(QRectF(-0.5, -0.5, w, h).adjusted(-4, -4, 4, 4), Qt.AspectRatioMode.KeepAspectRatio)
+        self.zoom_changed.emit(self.scale_factor())
 
     def wheelEvent(self, event: QWheelEvent) -> None:
         steps = event.angleDelta().y() / 120.0
@@ -230,13 +247,7 @@ class Canvas(QGraphicsView):
             if np.hypot(d.x(), d.y()) >= DRAG_PIXELS:
                 start = self._pressed[0]
                 self._pressed = None
-                if m.selection is None:
-                    self.failed.emit("no joint selected: click near the skeleton to pick one, then drag the figure")
-                    return
-                try:
-                    m.drag.begin(start.x(), start.y())
-                except Exception as err:  # noqa: BLE001 - a message, never a crash
-                    self.failed.emit(_message(err))
+                if not self._begin_drag(start.x(), start.y()):
                     return
                 self._pressed = (start, pos)
                 self._dragging = True
@@ -254,6 +265,20 @@ class Canvas(QGraphicsView):
                 m.picking.clear_hover()
         self._update_cursor()
 
+    def _begin_drag(self, x: float, y: float) -> bool:
+        """Start turning what a press at (x, y) turns; with no joint selected, the joint nearest to the press is
+        picked first. A refusal (nothing there, a loop, a corner) is said in the status bar: no box."""
+        m = self.model
+        try:
+            if m.selection is None:
+                m.picking.select(x, y)
+            m.drag.begin(x, y)
+        except Exception as err:  # noqa: BLE001 - a remark, never a crash
+            self.notice.emit(_message(err))
+            return False
+        m.picking.clear_hover()  # the radius under the cursor is not followed during a drag
+        return True
+
     def _update_cursor(self) -> None:
         """The mouse cursor says what a press would do: pick a joint, turn a fragment, add a vertex, pan."""
         m = self.model
@@ -263,6 +288,8 @@ class Canvas(QGraphicsView):
             shape = Qt.CursorShape.CrossCursor
         elif self._dragging:
             shape = Qt.CursorShape.ClosedHandCursor
+        elif m.hover is not None and m.hover.refusal:
+            shape = Qt.CursorShape.ForbiddenCursor
         elif m.hover is not None and m.hover.joint_point is not None:
             shape = Qt.CursorShape.PointingHandCursor
         elif m.hover is not None and m.hover.cut is not None:

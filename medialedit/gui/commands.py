@@ -1,14 +1,16 @@
 """Undo entries of the editor. Each swaps the document the model shows: the one before the edit and the one
 after (documents are never changed once shown, so both stay valid). The views follow the model's change events;
-the picture of a document shown without one is rendered by :class:`~medialedit.gui.render_jobs.Renderer`."""
+a document is shown with its picture when :class:`~medialedit.gui.pictures.Pictures` keeps one (the edit
+controller renders it before undoing or redoing), else :class:`~medialedit.gui.edit_control.Renderer` draws it."""
 
 from __future__ import annotations
 
 import numpy as np
 from PySide6.QtGui import QUndoCommand
 
-from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.edit import EditDocument, Rotation
 from medialedit.gui.model import ViewerModel
+from medialedit.gui.pictures import Pictures
 
 
 def rotation_text(rotation: Rotation, joint: tuple[float, float] | None = None) -> str:
@@ -22,7 +24,8 @@ class SwapCommand(QUndoCommand):
     """An edit from document ``before`` (None: the blank sheet) to ``after``.
 
     Pushing it shows ``after`` (with ``image`` and ``rebuild_ms`` when given: the job made them), unless
-    ``shown`` says the model shows it already (a loaded session's rotations).
+    ``shown`` says the model shows it already (a loaded session's rotations). ``pictures`` keeps the pictures
+    that undo and redo show with their documents.
     """
 
     def __init__(
@@ -35,11 +38,18 @@ class SwapCommand(QUndoCommand):
         image: np.ndarray | None = None,
         rebuild_ms: float | None = None,
         shown: bool = False,
+        pictures: Pictures | None = None,
     ) -> None:
         super().__init__(text)
         self.model, self.before, self.after = model, before, after
+        self.pictures = pictures
         self._first: tuple[np.ndarray | None, float | None] | None = (image, rebuild_ms)
         self._skip = shown
+        if pictures is not None and image is not None:
+            pictures.put(after, image)
+
+    def _picture(self, document: EditDocument | None) -> np.ndarray | None:
+        return None if self.pictures is None else self.pictures.get(document)
 
     def redo(self) -> None:  # noqa: D102
         first, self._first = self._first, None  # the picture is the job's, once: later redos render again
@@ -47,7 +57,7 @@ class SwapCommand(QUndoCommand):
             self._skip = False
             return
         image, ms = first if first is not None else (None, None)
-        self.model.doc.show(self.after, rebuild_ms=ms, image=image)
+        self.model.doc.show(self.after, rebuild_ms=ms, image=image if image is not None else self._picture(self.after))
 
     def undo(self) -> None:  # noqa: D102
-        self.model.doc.show(self.before)
+        self.model.doc.show(self.before, image=self._picture(self.before))

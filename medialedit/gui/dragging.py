@@ -7,15 +7,15 @@ counter-clockwise on screen (y grows down).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from medialedit.core.deform import Cut
-from medialedit.core.edit.document import Rotation
+from medialedit.core.edit import Rotation
 from medialedit.core.errors import DeformationError
-from medialedit.core.shape.figure import Figure
-from medialedit.core.shape.geometry import wrap_angle
+from medialedit.core.shape import Figure, wrap_angle
 
 if TYPE_CHECKING:
     from medialedit.gui.model import ViewerModel
@@ -43,6 +43,8 @@ class Preview:
         The (x, y) of that rotation: the selected click.
     released : bool
         The button is up: the preview stays until the document has applied it.
+    snap : float
+        The snap radius of that rotation (the selection's: 0 when it names a joint of the shown skeleton).
     """
 
     cut: Cut
@@ -52,6 +54,7 @@ class Preview:
     target: tuple[float, float]
     click: tuple[float, float]
     released: bool = False
+    snap: float = 4.0
 
 
 def mouse_angle(centre: tuple[float, float], point: tuple[float, float]) -> float:
@@ -84,7 +87,8 @@ class Dragging:
         if cut is None:
             raise DeformationError(press.cut_error or "this joint cannot bend")
         picking.take(press)
-        self._show(Preview(cut, (float(x), float(y)), 0.0, cut.figure_at(0.0), press.target, press.click))
+        start = (float(x), float(y))
+        self._show(Preview(cut, start, 0.0, cut.figure_at(0.0), press.target, press.click, snap=press.snap))
         assert self.preview is not None
         return self.preview
 
@@ -100,7 +104,7 @@ class Dragging:
         if snap:
             angle = wrap_angle(snap_angle(angle))
         if angle != p.angle:
-            self._show(Preview(p.cut, p.start, angle, p.cut.figure_at(angle), p.target, p.click))
+            self._show(dataclasses.replace(p, angle=angle, figure=p.cut.figure_at(angle)))
         return angle
 
     def finish(self) -> Rotation | None:
@@ -114,8 +118,8 @@ class Dragging:
         if p.angle == 0.0:
             self._show(None)
             return None
-        self._show(Preview(p.cut, p.start, p.angle, p.figure, p.target, p.click, released=True))
-        return Rotation(x=p.click[0], y=p.click[1], tx=p.target[0], ty=p.target[1], angle=p.angle)
+        self._show(dataclasses.replace(p, released=True))
+        return Rotation(x=p.click[0], y=p.click[1], tx=p.target[0], ty=p.target[1], angle=p.angle, snap=p.snap)
 
     def cancel(self) -> None:
         """Escape during a drag: drop the preview, change nothing."""

@@ -11,6 +11,8 @@ import numpy as np
 from PySide6.QtCore import QLineF, QPointF, Qt
 from PySide6.QtGui import QColor, QImage, QPainterPath, QPixmap, QPolygonF
 
+from medialedit.core.raster import border_colour
+
 # A bright ramp (blue -> cyan -> green -> yellow -> orange) for the radius of skeleton points: readable on black
 # figures, and on light ones thanks to a dark halo under the lines.
 _RAMP = np.array([[70, 140, 255], [0, 215, 230], [80, 225, 70], [255, 220, 0], [255, 110, 30]], dtype=float)
@@ -95,6 +97,5 @@ def rgba_pixmap(rgba: np.ndarray) -> QPixmap:
 def background_colour(rgba: np.ndarray) -> QColor:
     """The median colour of the image's border pixels: what shows where a moving piece leaves the picture
     during a drag (display only; the applied result comes from the core's render)."""
-    border = np.concatenate([rgba[0], rgba[-1], rgba[:, 0], rgba[:, -1]]).reshape(-1, 4)
-    c = np.median(border, axis=0).astype(int)
+    c = np.round(border_colour(rgba)).astype(int)
     return QColor(int(c[0]), int(c[1]), int(c[2]), int(c[3]))

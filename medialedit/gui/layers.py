@@ -1,8 +1,10 @@
 """The canvas layers: graphics items that draw the model's image, figure, skeletons and circles, and the overlay
 of what the user is doing (hover, selection, drag preview, polygon being drawn).
 
-Every pen is cosmetic (its width is in screen pixels), so lines stay crisp and thin at any zoom; handles are
-sized in screen pixels too. Scene coordinates are image coordinates (pixel centres at integers).
+Every pen is cosmetic, so lines stay crisp and thin at any zoom; a cosmetic pen's width is in device pixels,
+so widths are scaled by the device pixel ratio of what is painted on (:func:`cosmetic`), and lines keep their
+on-screen width on a high-DPI screen. Handles are sized in (logical) screen pixels too. Scene coordinates are
+image coordinates (pixel centres at integers).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QPen, QPixmap,
 from PySide6.QtWidgets import QGraphicsItem
 
 from medialedit.core.deform import Joint, fragment_segments
-from medialedit.core.medial.skeleton import Side, Skeleton, SkeletonPoint
+from medialedit.core.medial import Side, Skeleton, SkeletonPoint
 from medialedit.gui import drawing
 from medialedit.gui.model import ViewerModel
 from medialedit.gui.state import Mode
@@ -30,11 +32,28 @@ PRUNED_AWAY = QColor(235, 90, 40)
 FULL_KEPT = QColor(120, 150, 200)
 OUTLINE = QColor(200, 30, 30)
 HOVER = QColor(255, 170, 0)
+REFUSED = QColor(150, 150, 150)  # a joint that cannot bend (on a loop around a hole, a corner)
 HALO = QColor(0, 0, 0, 110)
 
 
-def cosmetic(colour: QColor, width: float = 1.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine) -> QPen:
-    pen = QPen(colour, width, style)
+_PAINTING_RATIO = [1.0]  # the device pixel ratio of the layer being painted (painting is on the UI thread only)
+
+
+def device_ratio(painter: QPainter) -> float:
+    """The device pixel ratio of what ``painter`` paints on (1 when unknown)."""
+    device = painter.device()
+    try:
+        return max(1.0, float(device.devicePixelRatioF())) if device is not None else 1.0
+    except AttributeError:
+        return 1.0
+
+
+def cosmetic(
+    colour: QColor, width: float = 1.0, style: Qt.PenStyle = Qt.PenStyle.SolidLine, ratio: float | None = None
+) -> QPen:
+    """A cosmetic pen ``width`` logical pixels wide on screen: scaled by ``ratio`` (by default the device pixel
+    ratio of the layer being painted)."""
+    pen = QPen(colour, width * (_PAINTING_RATIO[0] if ratio is None else ratio), style)
     pen.setCosmetic(True)
     pen.setCapStyle(Qt.PenCapStyle.RoundCap)
     pen.setJoinStyle(Qt.PenJoinStyle.RoundJoin)
@@ -66,15 +85,28 @@ class _Layer(QGraphicsItem):
         self._rect = QRectF()
 
     def set_rect(self, rect: QRectF) -> None:
+        """The area the layer paints (the document's extent); its cached pixmap is painted afresh."""
         self.prepareGeometryChange()
         self._rect = QRectF(rect)
+        # a device-coordinate cache made for the old rect would otherwise be stretched onto the new one
+        mode = self.cacheMode()
+        self.setCacheMode(QGraphicsItem.CacheMode.NoCache)
+        self.setCacheMode(mode)
+        self.update()
 
     def boundingRect(self) -> QRectF:  # noqa: D102
         return self._rect
 
     def paint(self, painter: QPainter, option, widget=None) -> None:  # noqa: D102
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        self.draw(painter)
+        ratio = device_ratio(painter)
+        if widget is not None:
+            ratio = max(ratio, float(widget.devicePixelRatioF()))
+        _PAINTING_RATIO[0] = ratio
+        try:
+            self.draw(painter)
+        finally:
+            _PAINTING_RATIO[0] = 1.0
 
     def draw(self, painter: QPainter) -> None:
         raise NotImplementedError
@@ -138,7 +170,7 @@ class SkeletonLayer(_Layer):
 
 class CirclesLayer(_Layer):
     """Inscribed circles of the pruned skeleton: at its vertices and at the samples of its edges, outlines only,
-    so that their envelope (the figure, method.md) shows."""
+    so that their envelope (the figure, docs/method.md) shows."""
 
     def __init__(self, model: ViewerModel) -> None:
         super().__init__(model)
@@ -246,7 +278,8 @@ class OverlayLayer(_Layer):
             self._draw_joint(painter, p.x, p.y, p.r, QColor(230, 30, 30), joint.side.tangents)
         if m.hover is not None and m.hover.joint_point is not None and m.preview is None:
             p = m.hover.joint_point
-            self._draw_joint(painter, p.x, p.y, p.r, HOVER, p.tangents)
+            colour = REFUSED if m.hover.joint is not None and m.hover.joint.refusal else HOVER
+            self._draw_joint(painter, p.x, p.y, p.r, colour, p.tangents)
 
     def shown_joint(self) -> Joint:
         """The joint drawn as selected: the one the core cuts at for the drag in progress, or for a press under

@@ -17,7 +17,7 @@ question is asked of :mod:`medialedit.core`.
 from __future__ import annotations
 
 from medialedit.core.deform import Selection
-from medialedit.core.edit.document import EditDocument
+from medialedit.core.edit import EditDocument
 from medialedit.gui.draft import Draft
 from medialedit.gui.dragging import Dragging, Preview
 from medialedit.gui.events import ModelEvents

@@ -136,6 +136,10 @@ class Panel(QWidget):
         form.addRow("Threshold", row)
         self.invert = QCheckBox("figure is light on dark")
         form.addRow("Invert", self.invert)
+        self.only_picked = QCheckBox("only the one last clicked")
+        self.only_picked.setToolTip("Keep only the object under the last click on the canvas (a photo's clutter "
+                                    "is left out)")
+        form.addRow("Object", self.only_picked)
         self.binarize_button = QPushButton("Rebuild figure")
         self.binarize_button.clicked.connect(self._on_binarize)
         form.addRow(self.binarize_button)
@@ -161,16 +165,18 @@ class Panel(QWidget):
                 if opts.threshold is not None:
                     self.threshold.setValue(float(opts.threshold))
                 self.invert.setChecked(bool(opts.invert))
+                self.only_picked.setChecked(getattr(opts, "pick", None) is not None)
         self._on_info()
         self._on_selection()
 
     def _on_info(self) -> None:
         info = self.model.doc.figure_info()
         for key, label in self.info_labels.items():
-            if key in info:
-                label.setText(str(info[key]))
-        ms = self.model.doc.rebuild_ms
+            if key not in ("radius", "rebuild"):
+                label.setText(str(info[key]) if key in info else "-")  # no document: an empty panel
+        ms = self.model.doc.rebuild_ms if self.model.document is not None else None
         self.info_labels["rebuild"].setText("-" if ms is None else f"{ms:.0f} ms")
+        self._on_hover()
 
     def _on_selection(self) -> None:
         sel = self.model.selection

@@ -1,10 +1,9 @@
 """The selection and hover part of the view model: which joint is selected, and what lies under the cursor.
 
 Every question goes to the core's :func:`~medialedit.core.deform.pick` (one policy for the hover, the click, the
-side and the drag, and the same one the document applies). A mouse move asks it once: ``pick`` at the cursor
-when nothing is selected, ``selection.towards(cursor)`` when a joint is (which reuses the cuts made for that
-click). Only with a joint selected and the cursor near the skeleton does the hover also ask ``pick`` at the
-cursor, for the joint a click there would select instead.
+side and the drag, and the same one the document applies). A mouse move makes exactly one core call,
+:func:`~medialedit.core.deform.hover`, which answers at once what a click there would pick, what a press there
+would turn (with a joint selected) and the inscribed radius under the cursor.
 
 Plain Python (no Qt). Coordinates are image coordinates (x = column, y = row, pixel centres at integers).
 """
@@ -15,11 +14,11 @@ import dataclasses
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from medialedit.core.deform import Cut, Selection, pick
-from medialedit.core.edit.document import Rotation
+from medialedit.core.deform import Cut, Selection, hover, pick
+from medialedit.core.edit import Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
-from medialedit.core.medial.skeleton import SkeletonPoint
-from medialedit.core.shape.figure import figure_covers
+from medialedit.core.medial import SkeletonPoint
+from medialedit.core.shape import figure_covers, rotate_points
 from medialedit.gui.state import Mode
 
 if TYPE_CHECKING:
@@ -36,8 +35,9 @@ class Hover:
     ----------
     x, y : float
         The cursor, in pixels.
-    joint_point : SkeletonPoint or None
-        The joint a click there would select (None when far from the skeleton).
+    joint : Selection or None
+        The joint a click there would select (None when far from the skeleton); its ``refusal`` says whether it
+        can bend.
     press : Selection or None
         With a joint selected: the selection a press there would make (its cut is the part that would turn).
     radius : float or None
@@ -46,9 +46,22 @@ class Hover:
 
     x: float
     y: float
-    joint_point: SkeletonPoint | None
+    joint: Selection | None
     press: Selection | None
     radius: float | None
+
+    @property
+    def joint_point(self) -> SkeletonPoint | None:
+        """The point of the joint a click there would select."""
+        return None if self.joint is None else self.joint.point
+
+    @property
+    def refusal(self) -> str:
+        """Why what the cursor points at cannot bend ('' when it can, or when nothing is there): the joint a
+        click would pick, else the side a press would turn."""
+        if self.joint is not None:
+            return self.joint.refusal
+        return "" if self.press is None else self.press.refusal
 
     @property
     def cut(self) -> Cut | None:
@@ -63,6 +76,8 @@ class Picking:
         self._model = model
         self.selection: Selection | None = None
         self.hover: Hover | None = None
+        #: Where the last click in rotate mode was (the object a binarization may keep), in pixels.
+        self.last_click: tuple[float, float] | None = None
 
     # ------------------------------------------------------------------ selection
     def select(self, x: float, y: float) -> Selection:
@@ -83,6 +98,7 @@ class Picking:
         document = m.doc.document
         if document is None or m.doc.busy:
             return self.selection
+        self.last_click = (float(x), float(y))
         inside = bool(figure_covers(document.figure, x, y))
         if document.skeleton.nearest_point(x, y).distance <= tolerance or (inside and self.selection is None):
             self.select(x, y)
@@ -110,7 +126,9 @@ class Picking:
         sel = self.selection
         if sel is None:
             raise DeformationError(NO_SELECTION)
-        return Rotation(x=sel.click[0], y=sel.click[1], tx=sel.target[0], ty=sel.target[1], angle=float(angle))
+        return Rotation(
+            x=sel.click[0], y=sel.click[1], tx=sel.target[0], ty=sel.target[1], angle=float(angle), snap=sel.snap
+        )
 
     def press_at(self, x: float, y: float) -> Selection:
         """The selection a press at (x, y) makes (the hover's when it was there: no second question)."""
@@ -131,6 +149,22 @@ class Picking:
         if self.selection is not None:
             self.selection = dataclasses.replace(self.selection, shown=self._model.view.shown())
 
+    def keep_after(self, selection: Selection, rotation: Rotation) -> None:
+        """After ``rotation`` was applied with ``selection`` made on the previous skeleton: select the same joint
+        (its centre does not move) and side (its target turned with it) on the document shown, if the core
+        finds it there; otherwise nothing stays selected."""
+        document = self._model.doc.document
+        if document is None:
+            return
+        centre = selection.centre
+        target = rotate_points([selection.target], centre, rotation.angle)[0]
+        try:
+            sel = pick(document.skeleton, centre, target=(float(target[0]), float(target[1])),
+                       shown=self._model.view.shown())
+        except MedialEditError:
+            return
+        self._set(sel)
+
     def _set(self, selection: Selection) -> None:
         if not selection.same_joint(self.selection):
             self.selection = selection
@@ -138,25 +172,16 @@ class Picking:
 
     # ---------------------------------------------------------------------- hover
     def hover_at(self, x: float, y: float, tolerance: float) -> Hover | None:
-        """Update the hover state for the cursor at (x, y); ``tolerance`` is how near (pixels) the skeleton
-        must be for a click to pick a joint there (anywhere on the figure while nothing is selected)."""
+        """Update the hover state for the cursor at (x, y) with one core call (:func:`hover`); ``tolerance`` is
+        how near (pixels) the skeleton must be for a click to pick a joint there (anywhere on the figure while
+        nothing is selected)."""
         m = self._model
         document = m.doc.document
         if document is None or m.doc.busy or m.mode is not Mode.ROTATE or m.drag.preview is not None:
             return self.hover
-        skeleton = document.skeleton
-        nearest = skeleton.nearest_point(x, y)
-        inside = bool(figure_covers(document.figure, x, y))
-        near = nearest.distance <= tolerance
-        joint, press = None, None
-        if self.selection is None:
-            if near or inside:
-                joint = _point_or_none(lambda: pick(skeleton, (x, y), shown=m.view.shown()))
-        else:
-            press = _or_none(lambda: self.selection.towards(x, y))
-            if near:
-                joint = _point_or_none(lambda: pick(skeleton, (x, y), shown=m.view.shown()))
-        self.hover = Hover(float(x), float(y), joint, press, float(nearest.r) if inside else None)
+        seen = hover(document.skeleton, document.figure, (x, y), tolerance=tolerance, selection=self.selection,
+                     shown=m.view.shown())
+        self.hover = Hover(float(x), float(y), seen.joint, seen.press, seen.radius)
         m.events.hover_changed.emit()
         return self.hover
 
@@ -187,18 +212,6 @@ class Picking:
 def _same_question(press: Selection, selection: Selection) -> bool:
     """Whether ``press`` was asked of ``selection`` as it is now (same skeleton, click and shown sides)."""
     return press.skeleton is selection.skeleton and press.click == selection.click and press.shown is selection.shown
-
-
-def _or_none(make) -> Selection | None:
-    try:
-        return make()
-    except MedialEditError:
-        return None
-
-
-def _point_or_none(make) -> SkeletonPoint | None:
-    sel = _or_none(make)
-    return None if sel is None else sel.point
 
 
 __all__ = ["NO_SELECTION", "Hover", "Picking"]

@@ -13,10 +13,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from medialedit.core.edit.document import EditDocument
+from medialedit.core.edit import EditDocument
 from medialedit.core.errors import DeformationError
-from medialedit.core.medial.prune import prune
-from medialedit.core.shape.figure import figure_rings
+from medialedit.core.medial import prune
+from medialedit.core.shape import figure_rings
 
 if TYPE_CHECKING:
     from medialedit.gui.model import ViewerModel
@@ -30,6 +30,8 @@ LAYER_TITLES: dict[str, str] = {
     "circles": "Inscribed circles",
 }
 DEFAULT_EPS = 1.5
+#: The blank sheet's size before anything is opened (New Drawing sizes it to the view).
+BLANK_SIZE = (640, 480)
 
 
 class Mode(Enum):
@@ -49,6 +51,8 @@ class DocumentState:
         self.image_document: EditDocument | None = None  # the document ``image`` was rendered from
         self.rebuild_ms: float | None = None
         self.busy = False
+        #: The blank sheet's (width, height) while there is no document: a drawn figure's canvas.
+        self.blank_size: tuple[int, int] = BLANK_SIZE
 
     def show(
         self, document: EditDocument | None, *, rebuild_ms: float | None = None, image: np.ndarray | None = None
@@ -122,10 +126,10 @@ class DocumentState:
             "shown edges": int(self._model.view.shown_edges.sum()),
         }
 
-    def draw_size(self) -> tuple[int, int] | None:
-        """The canvas size to give a drawn figure: the current document's, or ``None`` (the core decides)."""
+    def draw_size(self) -> tuple[int, int]:
+        """The canvas size to give a drawn figure: the current document's, or the blank sheet's."""
         if self.document is None:
-            return None
+            return self.blank_size
         w, h = self.document.size
         return int(w), int(h)
 
@@ -145,6 +149,8 @@ class ViewOptions:
             raise KeyError(name)
         if self.layers[name] != visible:
             self.layers[name] = visible
+            if name == "full":  # picking uses hidden branches only while the full skeleton shows
+                self._model.picking.reshown()
             self._model.events.layers_changed.emit()
 
     def set_prune_eps(self, eps: float) -> None:
@@ -165,11 +171,12 @@ class ViewOptions:
         self._model.events.prune_changed.emit()
 
     def shown(self) -> np.ndarray | None:
-        """The shown edges, or None when they do not fit the skeleton (all edges count as shown)."""
+        """The edges picking may use: the pruned ones, or None (all edges) while the full skeleton is shown or
+        when they do not fit the skeleton."""
         document = self._model.doc.document
-        if document is None or len(self.shown_edges) != len(document.skeleton.edge_nodes):
+        if document is None or self.layers["full"] or len(self.shown_edges) != len(document.skeleton.edge_nodes):
             return None
         return self.shown_edges
 
 
-__all__ = ["DEFAULT_EPS", "LAYERS", "LAYER_TITLES", "DocumentState", "Mode", "ViewOptions"]
+__all__ = ["BLANK_SIZE", "DEFAULT_EPS", "LAYERS", "LAYER_TITLES", "DocumentState", "Mode", "ViewOptions"]

@@ -6,19 +6,28 @@
   binarization, undo and redo; :class:`~medialedit.gui.edit_control.Renderer` draws missing pictures;
 - :func:`~medialedit.gui.menus.make_actions`: menus, toolbar, shortcuts.
 
-Every operation that can take long runs as a job off the UI thread with a busy indicator; every failure is a
-message box and leaves the document as it was.
+Every operation that can take long runs as a job off the UI thread; one that lasts over half a second shows a
+determinate progress bar and a Cancel button in the status bar (Cancel leaves the document as it was). Every
+failure is a message box and leaves the document as it was. The status bar always says what to do next (the
+hint of the mode and state), with the zoom and the cursor on its right.
 """
 
 from __future__ import annotations
 
 import sys
 import traceback
-from pathlib import Path
 
 from PySide6.QtCore import QSettings, Qt, QTimer
-from PySide6.QtGui import QUndoStack
-from PySide6.QtWidgets import QDockWidget, QLabel, QMainWindow, QMessageBox, QProgressBar, QScrollArea
+from PySide6.QtGui import QGuiApplication, QUndoStack
+from PySide6.QtWidgets import (
+    QDockWidget,
+    QLabel,
+    QMainWindow,
+    QMessageBox,
+    QProgressBar,
+    QPushButton,
+    QScrollArea,
+)
 
 from medialedit.core.errors import MedialEditError
 from medialedit.gui.canvas import Canvas
@@ -28,6 +37,7 @@ from medialedit.gui.jobs import JobRunner
 from medialedit.gui.menus import make_actions
 from medialedit.gui.model import ViewerModel
 from medialedit.gui.panel import EPS_STEPS_PER_PX, Panel
+from medialedit.gui.pictures import Pictures
 from medialedit.gui.signals import ModelSignals
 from medialedit.gui.state import Mode
 
@@ -36,8 +46,19 @@ HELP = (
     "Then press on the figure and drag: the fragment beyond the joint turns (Shift snaps to 15 degrees, "
     "Escape cancels); release to apply.\n\nDraw mode: click vertices, Backspace removes the last, "
     "Enter or a double click closes, Escape discards.\n\nWheel zooms, middle button or space + drag pans, "
-    "Ctrl+0 fits."
+    "Ctrl+0 fits, Ctrl+1 shows 100 %. Alt+1 to Alt+5 toggle the layers."
 )
+#: How long (seconds) a job runs before its progress bar and Cancel button show.
+PROGRESS_AFTER = 0.5
+#: The default window size, shrunk to fit the available screen.
+DEFAULT_SIZE = (1200, 800)
+HINTS = {
+    "start": "Open an image (Ctrl+O) or draw a polygon (Ctrl+N) to begin",
+    "draw": "Draw: click to add vertices, Backspace removes the last, Enter or double click closes, Escape discards",
+    "pick": "Rotate: click near the skeleton to pick a joint, or press on the figure and drag",
+    "bend": "Drag the figure to bend it at the joint (Shift snaps to 15 deg, Escape cancels); click elsewhere to "
+    "pick another joint",
+}
 
 
 class MainWindow(QMainWindow):
@@ -49,6 +70,7 @@ class MainWindow(QMainWindow):
         self.model = ViewerModel()
         self.signals = ModelSignals(self.model, self)
         self.jobs = JobRunner(self)
+        self.pictures = Pictures()
         self.undo_stack = QUndoStack(self)
         self.canvas = Canvas(self.model, self.signals, self)
         self.setCentralWidget(self.canvas)
@@ -60,11 +82,21 @@ class MainWindow(QMainWindow):
         make_actions(self)
         self._make_status_bar()
         self.setAcceptDrops(True)
-        self.resize(1200, 800)
+        self.resize(*self.default_size())
         self._connect()
         self._restore_settings()
         self.update_title()
         self.update_actions()
+        self.show_hint()
+
+    def default_size(self) -> tuple[int, int]:
+        """:data:`DEFAULT_SIZE`, or less so that the window fits the available area of its screen."""
+        screen = self.screen() or QGuiApplication.primaryScreen()
+        w, h = DEFAULT_SIZE
+        if screen is not None:
+            area = screen.availableGeometry()
+            w, h = min(w, int(area.width() * 0.95)), min(h, int(area.height() * 0.9))
+        return max(w, 320), max(h, 240)
 
     # ------------------------------------------------------------------ set-up
     def _make_dock(self) -> None:
@@ -84,16 +116,27 @@ class MainWindow(QMainWindow):
     def _make_status_bar(self) -> None:
         bar = self.statusBar()
         self.coord_label = QLabel("")
-        self.coord_label.setMinimumWidth(220)
+        self.coord_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("x 0000.0  y 0000.0  ") + 8)
+        self.zoom_label = QLabel("100 %")
+        self.zoom_label.setToolTip("Zoom (Ctrl+0 fits, Ctrl+1 shows 100 %)")
         self.busy_bar = QProgressBar()
-        self.busy_bar.setRange(0, 0)  # indeterminate: a busy indicator
-        self.busy_bar.setMaximumWidth(140)
-        policy = self.busy_bar.sizePolicy()
-        policy.setRetainSizeWhenHidden(True)  # the canvas must not jump when the indicator shows
-        self.busy_bar.setSizePolicy(policy)
-        self.busy_bar.setVisible(False)
-        bar.addPermanentWidget(self.busy_bar)
+        self.busy_bar.setRange(0, 1000)
+        self.busy_bar.setMaximumWidth(160)
+        self.busy_bar.setTextVisible(True)
+        self.cancel_button = QPushButton("Cancel")
+        self.cancel_button.setToolTip("Stop this job: the document stays as it was")
+        self.cancel_button.clicked.connect(self.cancel_job)
+        for widget in (self.busy_bar, self.cancel_button):
+            policy = widget.sizePolicy()
+            policy.setRetainSizeWhenHidden(True)  # the canvas must not jump when the bar shows
+            widget.setSizePolicy(policy)
+            widget.setVisible(False)
+            bar.addPermanentWidget(widget)
+        bar.addPermanentWidget(self.zoom_label)
         bar.addPermanentWidget(self.coord_label)
+        self._progress_timer = QTimer(self)
+        self._progress_timer.setInterval(50)
+        self._progress_timer.timeout.connect(self._update_progress)
 
     def _connect(self) -> None:
         self.canvas.cursor_moved.connect(self._on_cursor)
@@ -101,13 +144,19 @@ class MainWindow(QMainWindow):
         self.canvas.polygon_closed.connect(self.edits.draw_polygon)
         self.canvas.failed.connect(self.show_error)
         self.canvas.notice.connect(self._on_notice)
+        self.canvas.zoom_changed.connect(self._on_zoom)
+        self.statusBar().messageChanged.connect(self._on_message)
+        for signal in (self.signals.selection_changed, self.signals.document_changed, self.signals.mode_changed):
+            signal.connect(self.show_hint)
+        self.signals.document_changed.connect(self.update_title)
+        self.signals.hover_changed.connect(self._on_hover)
         self.signals.preview_changed.connect(self._on_preview)
         self.signals.layers_changed.connect(self._sync_layers)
         self.signals.document_changed.connect(self.update_actions)
         self.panel.apply_angle_requested.connect(self.edits.apply_angle)
         self.panel.binarize_requested.connect(self.edits.binarize)
         self.jobs.busy_changed.connect(self._on_busy)
-        self.jobs.active_changed.connect(self.busy_bar.setVisible)
+        self.jobs.active_changed.connect(self._on_active)
         # bound methods, not lambdas: Qt disconnects them when the window goes (the stack signals as it is deleted)
         self.undo_stack.cleanChanged.connect(self._on_clean)
         self.undo_stack.indexChanged.connect(self._on_index)
@@ -161,12 +210,27 @@ class MainWindow(QMainWindow):
         """Rotate or draw mode."""
         self.model.set_mode(mode)
         (self.act_rotate if mode is Mode.ROTATE else self.act_draw).setChecked(True)
-        msg = (
-            "Draw: click to add vertices, Backspace removes the last, Enter or double click closes, Escape discards"
-            if mode is Mode.DRAW
-            else "Rotate: click near the skeleton to pick a joint, then drag the figure"
-        )
-        self.statusBar().showMessage(msg)
+        self.statusBar().clearMessage()  # the mode's hint shows, for as long as the mode lasts
+        self.show_hint()
+
+    def hint(self) -> str:
+        """What to do next, for the mode and state: the status bar's text when no remark is passing."""
+        m = self.model
+        if m.mode is Mode.DRAW:
+            return HINTS["draw"]
+        if m.document is None:
+            return HINTS["start"]
+        return HINTS["bend"] if m.selection is not None else HINTS["pick"]
+
+    def show_hint(self) -> None:
+        """Show the hint unless a remark (a notice, a status tip, a drag's angle) is showing."""
+        bar = self.statusBar()
+        if not bar.currentMessage() or bar.currentMessage() in HINTS.values():
+            bar.showMessage(self.hint())
+
+    def _on_message(self, text: str) -> None:
+        if not text:  # a remark has ended (a timeout, a status tip left): the hint comes back
+            QTimer.singleShot(0, self.show_hint)
 
     def update_actions(self) -> None:
         """Enable what can be done now (nothing that edits while a job is busy)."""
@@ -176,15 +240,14 @@ class MainWindow(QMainWindow):
         self.act_redo.setEnabled(idle and self.undo_stack.canRedo())
         self.act_undo.setText(f"&Undo {self.undo_stack.undoText()}".rstrip())
         self.act_redo.setText(f"&Redo {self.undo_stack.redoText()}".rstrip())
-        for act in (self.act_save, self.act_png, self.act_svg, self.act_apply):
+        for act in (self.act_save, self.act_save_as, self.act_png, self.act_svg, self.act_apply):
             act.setEnabled(idle and has_doc)
         self.act_open.setEnabled(idle)
         self.act_new.setEnabled(idle)
 
     def update_title(self) -> None:
         """The file's name in the title bar (with the unsaved-changes mark)."""
-        path = self.files.current_path
-        self.setWindowTitle(f"{Path(path).name if path else 'untitled'}[*] - {APP_NAME}")
+        self.setWindowTitle(f"{self.files.display_name()}[*] - {APP_NAME}")
 
     def _on_clean(self, clean: bool) -> None:
         self.setWindowModified(not clean)
@@ -197,20 +260,59 @@ class MainWindow(QMainWindow):
 
     def _on_busy(self, busy: bool) -> None:
         self.model.doc.busy = busy
-        if busy:
-            self.statusBar().showMessage("Working...")
-        elif self.statusBar().currentMessage() == "Working...":
-            self.statusBar().clearMessage()
         self.update_actions()
+
+    def _on_active(self, active: bool) -> None:
+        if active:
+            self._progress_timer.start()
+            self._update_progress()
+        else:
+            self._progress_timer.stop()
+            for widget in (self.busy_bar, self.cancel_button):
+                widget.setVisible(False)
+
+    def _update_progress(self) -> None:
+        """The progress of the current job: the bar at once, its title and Cancel after :data:`PROGRESS_AFTER`."""
+        job = self.jobs.current
+        if job is None:
+            return
+        self.busy_bar.setVisible(True)
+        if job.with_progress:
+            self.busy_bar.setRange(0, 1000)
+            self.busy_bar.setValue(int(round(1000 * job.fraction)))
+        else:
+            self.busy_bar.setRange(0, 0)  # no stages to report: a busy indicator
+        self.busy_bar.setFormat(f"{job.title} %p%" if job.title else "%p%")
+        self.busy_bar.setToolTip(job.title)
+        self.cancel_button.setVisible(job.elapsed >= PROGRESS_AFTER)
+
+    def cancel_job(self) -> None:
+        """Cancel the current job (the document stays as it was)."""
+        self.jobs.cancel()
 
     def _on_preview(self) -> None:
         p = self.model.preview
+        bar = self.statusBar()
         if p is not None and not p.released:
             cx, cy = p.cut.centre
-            self.statusBar().showMessage(
+            bar.showMessage(
                 f"Turning {p.angle:.1f} deg around ({cx:.0f}, {cy:.0f}): release to apply, Shift snaps to 15 deg, "
                 "Escape cancels"
             )
+        elif bar.currentMessage().startswith("Turning"):
+            bar.clearMessage()
+
+    def _on_hover(self) -> None:
+        """Say in the status bar when what is under the cursor cannot bend (a loop, a corner)."""
+        hover, bar = self.model.hover, self.statusBar()
+        refusal = "" if hover is None else hover.refusal
+        if refusal:
+            bar.showMessage(f"Not bendable: {refusal}")
+        elif bar.currentMessage().startswith("Not bendable"):
+            bar.clearMessage()
+
+    def _on_zoom(self, scale: float) -> None:
+        self.zoom_label.setText(f"{100.0 * scale:.0f} %")
 
     def _sync_layers(self) -> None:
         layers = self.model.view.layers

@@ -2,8 +2,10 @@
 
 After a rotation at the horse's shoulder the disk laid back there has clusters of spoke vertices; a click at
 the old joint snaps (``snap_joint``) to one of them, while the core's ``resolve_joint``, which
-``EditDocument.apply`` and ``begin_preview`` use, gives way to another. Oracle: ``resolve_joint`` called
-directly on the same click and target, and the joint of the step the document records.
+``EditDocument.apply`` and ``begin_preview`` use, gives way to another. Those spokes are hidden by pruning, so
+the pick moves the click onto the shown skeleton (the selection's click and snap radius 0). Oracle:
+``resolve_joint`` called directly on the selection's click, snap radius and the target, and the joint of the
+step the document records.
 """
 
 from __future__ import annotations
@@ -12,8 +14,8 @@ import numpy as np
 import pytest
 
 from medialedit.core.deform import Joint, resolve_joint, snap_joint
-from medialedit.core.edit.document import EditDocument, Rotation
-from medialedit.core.shape.geometry import rotate_points
+from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.shape import rotate_points
 from medialedit.gui.edits import apply_rotation
 from medialedit.gui.model import ViewerModel
 from tests.gui._gui import left, open_and_wait, view_point, wait_idle
@@ -54,18 +56,19 @@ def test_model_selects_hovers_and_drags_the_cores_resolved_joint(bent_horse):
     doc, leg = bent_horse
     sk = doc.skeleton
     click = _diverging_click(sk, leg)
-    core = resolve_joint(sk, *click, *leg)  # what a press on the leg turns about
+    at_click = resolve_joint(sk, *click, *leg)
     snapped = snap_joint(sk, *click)
-    assert (core.point.x, core.point.y) != (snapped.x, snapped.y)
+    assert (at_click.point.x, at_click.point.y) != (snapped.x, snapped.y)
     m = ViewerModel()
     m.doc.show(doc)
     sel = m.picking.select(*click)
+    core = resolve_joint(sk, *sel.click, *leg, snap=sel.snap)  # what a press on the leg turns about
     # the selection is what its own rotation resolves to, for every side offered
     for i in range(len(sel.sides)):
         m.picking.set_side(i)
         s = m.selection
         r = m.picking.rotation(10.0)
-        assert _key(Joint(s.point, s.side)) == _key(resolve_joint(sk, r.x, r.y, r.tx, r.ty))
+        assert _key(Joint(s.point, s.side)) == _key(resolve_joint(sk, r.x, r.y, r.tx, r.ty, snap=r.snap))
     m.picking.select(*click)
     # hovering at the click announces the joint the click selects; hovering on the leg, the one a press turns
     hover = m.picking.hover_at(*click, tolerance=3.0)
@@ -103,7 +106,8 @@ def test_window_draws_the_joint_the_drag_turns_about(qtbot, window, messages):
     click = _diverging_click(doc.skeleton, seen(*leg))
     qtbot.mouseClick(vp, left(), pos=view_point(canvas, *click))
     assert window.model.selection is not None
-    core = resolve_joint(doc.skeleton, *seen(*click), *seen(*leg))
+    sel = window.model.selection
+    core = resolve_joint(doc.skeleton, *sel.click, *seen(*leg), snap=sel.snap)
     # hovering over the leg draws, as the joint, the one a press there turns about
     qtbot.mouseMove(vp, view_point(canvas, *leg))
     assert _key(canvas.overlay.shown_joint()) == _key(core)

@@ -17,11 +17,10 @@ from PySide6.QtGui import QUndoStack
 from shapely.geometry import Polygon
 
 from medialedit.core.deform import Joint, choose_side, rotate_fragment, snap_joint
-from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
-from medialedit.core.medial.prune import prune
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.shape.geometry import rotate_points, wrap_angle
+from medialedit.core.medial import build_skeleton, prune
+from medialedit.core.shape import rotate_points, wrap_angle
 from medialedit.gui.commands import SwapCommand
 from medialedit.gui.dragging import mouse_angle, snap_angle
 from medialedit.gui.edits import apply_rotation
@@ -262,7 +261,7 @@ def test_a_spur_named_by_the_core_gives_way_to_a_shown_side():
     ring = shapely.orient_polygons(
         shapely.Point(60, 60).buffer(50, 64).difference(shapely.Point(60, 60).buffer(25, 64))
     )
-    from medialedit.core.shape.figure import normalize_figure
+    from medialedit.core.shape import normalize_figure
 
     ring = normalize_figure(ring)
     sk = build_skeleton(ring)

@@ -2,7 +2,7 @@
 
 - the model's modules import no Qt at all (checked in a fresh interpreter);
 - its events reach the widgets through the Qt adapter;
-- a mouse move asks the core's ``pick`` once (counted by wrapping the core's functions);
+- a mouse move makes exactly one core call, ``hover`` (counted by wrapping the core's functions);
 - jobs work on snapshots: the document shown is never changed;
 - what the window shows follows the model: the hole count of a figure with holes (oracle: scipy's labelling of
   the background), the image layer's pixels after undo (oracle: the core's render of the document shown).
@@ -17,14 +17,18 @@ import sys
 
 import numpy as np
 import pytest
-import shapely
 from PySide6.QtGui import QImage
+from PySide6.QtWidgets import QApplication
 from scipy import ndimage
 
-from medialedit.core.edit.document import EditDocument, Rotation
-from medialedit.core.medial.skeleton import Skeleton
-from medialedit.core.output.render import render
+from medialedit.core.deform import Selection
+from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.medial import Skeleton
+from medialedit.core.output import render
+from medialedit.gui import canvas as canvas_module
+from medialedit.gui import layers as layers_module
 from medialedit.gui import picking as picking_module
+from medialedit.gui import state as state_module
 from medialedit.gui.app import REPO_EXAMPLES, default_example
 from medialedit.gui.edits import apply_rotation, session_history
 from medialedit.gui.model import ViewerModel
@@ -32,6 +36,7 @@ from medialedit.gui.signals import ModelSignals
 from tests.gui._gui import JOINT, TIP, left, open_and_wait, view_point, wait_idle
 
 pick_module = importlib.import_module("medialedit.core.deform.pick")  # the module (the package exports the function)
+hover_module = importlib.import_module("medialedit.core.deform.hover")
 SHOULDER = (268.0, 164.0)  # the horse's foreleg at the shoulder (examples/README.md)
 
 
@@ -62,23 +67,39 @@ def test_model_events_become_qt_signals(qtbot):
 
 
 class Counter:
-    """Calls of the core's pick, resolve_joint and Skeleton.nearest_point, wrapped in place."""
+    """Calls into the core while the editor handles a mouse move: ``core`` counts the outermost ones (a core
+    function called by the editor, not by another core function), and pick, resolve_joint and
+    Skeleton.nearest_point are counted at any depth (for the record). Everything is wrapped in place."""
+
+    OUTER = ("hover", "pick", "towards", "with_side", "cut_fragment", "figure_covers", "nearest_point", "walk",
+             "sides", "resolve_joint", "fragment_segments", "prune")
 
     def __init__(self, monkeypatch) -> None:
-        self.calls = {"pick": 0, "resolve_joint": 0, "nearest_point": 0}
-        real_pick, real_resolve, real_nearest = pick_module.pick, pick_module.resolve_joint, Skeleton.nearest_point
+        self.calls = {"core": 0, "pick": 0, "resolve_joint": 0, "nearest_point": 0}
+        self.depth = 0
 
         def counted(name, fn):
             def wrapper(*args, **kwargs):
-                self.calls[name] += 1
-                return fn(*args, **kwargs)
+                if self.depth == 0:
+                    self.calls["core"] += 1
+                if name in self.calls and name != "core":
+                    self.calls[name] += 1
+                self.depth += 1
+                try:
+                    return fn(*args, **kwargs)
+                finally:
+                    self.depth -= 1
 
             return wrapper
 
-        for module in (pick_module, picking_module):  # Selection.towards, and the hover at the cursor
-            monkeypatch.setattr(module, "pick", counted("pick", real_pick))
-        monkeypatch.setattr(pick_module, "resolve_joint", counted("resolve_joint", real_resolve))
-        monkeypatch.setattr(Skeleton, "nearest_point", counted("nearest_point", real_nearest))
+        modules = [picking_module, pick_module, hover_module, layers_module, state_module, canvas_module]
+        for module in modules:
+            for name in self.OUTER:
+                if callable(getattr(module, name, None)):
+                    monkeypatch.setattr(module, name, counted(name, getattr(module, name)))
+        for cls, names in ((Skeleton, ("nearest_point", "walk", "sides")), (Selection, ("towards", "with_side"))):
+            for name in names:
+                monkeypatch.setattr(cls, name, counted(name, getattr(cls, name)))
 
     def take(self) -> dict[str, int]:
         out = dict(self.calls)
@@ -88,53 +109,50 @@ class Counter:
 
 
 def _moves(qtbot, window, points, counter) -> list[tuple[tuple[float, float], dict[str, int]]]:
+    """Move the mouse through ``points``; each record counts the core calls of one move, its handling by every
+    widget and the repaint of the canvas it causes."""
     canvas, vp = window.canvas, window.canvas.viewport()
     out = []
     for x, y in points:
         p = view_point(canvas, x, y)
         s = canvas.mapToScene(p)
+        QApplication.processEvents()
         counter.take()
         qtbot.mouseMove(vp, p)
+        QApplication.processEvents()
+        vp.repaint()
         out.append(((s.x(), s.y()), counter.take()))
     return out
 
 
-def test_one_pick_per_mouse_move(qtbot, window, monkeypatch, capsys):
+def test_one_core_call_per_mouse_move(qtbot, window, monkeypatch, capsys):
     doc = open_and_wait(qtbot, window, default_example())
     sk, canvas = doc.skeleton, window.canvas
     tol = canvas.tolerance()
-    counter = Counter(monkeypatch)
     # the benchmark's hover path, then a path over the foreleg and the belly
     ring = [(230 + 40 * math.cos(k / 5), 200 + 30 * math.sin(k / 5)) for k in range(30)]
     leg = [(262 + 6 * math.cos(k / 3), 175 + 3.5 * k) for k in range(30)]
-
-    def split(records):
-        near = [(xy, c) for xy, c in records if _distance(sk, xy) <= tol]
-        far = [(xy, c) for xy, c in records if _distance(sk, xy) > tol]
-        return near, far
-
-    free = _moves(qtbot, window, ring + leg, counter)
-    for xy, c in free:  # nothing selected: one pick at the cursor on the figure (or near its skeleton)
-        on = doc.figure.covers(shapely.Point(*xy)) or _distance(sk, xy) <= tol
-        assert c["pick"] == (1 if on else 0), (xy, c)
+    outside = [(5.0 + 3 * k, 5.0) for k in range(10)]
+    counter = Counter(monkeypatch)
+    free = _moves(qtbot, window, ring + leg + outside, counter)
     qtbot.mouseClick(canvas.viewport(), left(), pos=view_point(canvas, *SHOULDER))
     assert window.model.selection is not None
-    selected = _moves(qtbot, window, ring + leg, counter)
-    near, far = split(selected)
-    assert far and near
-    for xy, c in far:  # a joint selected: selection.towards(cursor) only
-        assert c["pick"] == 1, (xy, c)
-    for xy, c in near:  # near the skeleton also the joint a click there would select
-        assert c["pick"] == 2, (xy, c)
+    selected = _moves(qtbot, window, ring + leg + outside, counter)
+    near = [(xy, c) for xy, c in selected if _distance(sk, xy) <= tol]
+    far = [(xy, c) for xy, c in selected if _distance(sk, xy) > tol]
+    assert near and far
+    for xy, c in free + selected:  # exactly one core call, whatever is selected and wherever the cursor is
+        assert c["core"] == 1, (xy, c)
+    assert window.model.hover is not None
 
     def mean(records, key):
         return sum(c[key] for _, c in records) / max(len(records), 1)
 
     with capsys.disabled():
-        for title, records in (("nothing selected", free), ("joint selected", selected), ("  of which far", far)):
+        for title, records in (("nothing selected", free), ("joint selected", selected), ("  of which near", near)):
             print(
-                f"\nper move on the horse, {title} ({len(records)} moves): pick {mean(records, 'pick'):.2f}, "
-                f"resolve_joint {mean(records, 'resolve_joint'):.2f}, "
+                f"\nper move on the horse, {title} ({len(records)} moves): core calls {mean(records, 'core'):.2f}, "
+                f"pick {mean(records, 'pick'):.2f}, resolve_joint {mean(records, 'resolve_joint'):.2f}, "
                 f"nearest_point {mean(records, 'nearest_point'):.2f}"
             )
 
@@ -228,6 +246,7 @@ def test_a_picture_that_fails_is_one_message(qtbot, window, t_png, messages, mon
         raise MedialEditError("no picture today")
 
     monkeypatch.setattr(edit_control, "render", broken)
+    window.pictures.clear()  # as for pictures beyond the budget: undo renders the one to show
     window.act_undo.trigger()
     wait_idle(qtbot, window, timeout=5_000)
     assert [text for _kind, text in messages] == ["no picture today"]

@@ -17,9 +17,9 @@ from PySide6.QtCore import QEvent, QMimeData, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QDropEvent, QMouseEvent, QWheelEvent
 from PySide6.QtWidgets import QApplication, QFileDialog
 
-from medialedit.core.edit.document import EditDocument, Rotation
-from medialedit.core.output.export import export_png, export_svg
-from medialedit.core.shape.figure import figure_from_points
+from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.output import export_png, export_svg
+from medialedit.core.shape import figure_from_points
 from medialedit.gui.state import Mode
 from tests.gui._gui import JOINT, TIP, drag, left, open_and_wait, same_figure, scene_point, view_point, wait_idle
 
@@ -365,7 +365,7 @@ def test_zoom_pan_fit_and_layers(qtbot, window, t_png):
     window.panel.layer_boxes["circles"].setChecked(True)
     assert canvas.circles_item.isVisible() and window.layer_actions["circles"].isChecked()
     # the pruning slider updates the shown skeleton live
-    from medialedit.core.medial.prune import prune
+    from medialedit.core.medial import prune
 
     window.panel.eps_slider.setValue(80)
     doc = window.model.document

@@ -9,9 +9,9 @@ import shapely
 from PySide6.QtCore import QPoint, QSettings, Qt, QTimer
 from PySide6.QtWidgets import QApplication
 
-from medialedit.core.edit.document import EditDocument
-from medialedit.core.raster.image import MaskOptions
-from medialedit.core.shape.geometry import rotate_points
+from medialedit.core.edit import EditDocument
+from medialedit.core.raster import MaskOptions
+from medialedit.core.shape import rotate_points
 from tests.gui._gui import (
     BACKGROUND,
     JOINT,
@@ -84,22 +84,42 @@ def test_colour_texture_moves_in_the_drag_preview(qtbot, window, colour_png):
 
 
 def test_joint_on_a_loop_and_drag_without_joint_are_refused(qtbot, window, ring_png, messages):
+    """Issue "the editor in real use", item 4: no modal box for natural moves. A drag before any joint is picked
+    picks the joint nearest to the press; a joint on a loop is shown as not bendable while hovering (cursor,
+    status text, from the core's pick) and a drag there says so in the status bar."""
     doc = open_and_wait(qtbot, window, ring_png)
     canvas = window.canvas
     vp = canvas.viewport()
     before = doc.figure
+    bar = window.statusBar()
+    qtbot.mouseMove(vp, view_point(canvas, 60, 14))  # on the ring: its joints lie on the loop
+    hover = window.model.hover
+    assert hover is not None and hover.joint is not None and "loop" in hover.refusal
+    assert vp.cursor().shape() == Qt.CursorShape.ForbiddenCursor
+    assert bar.currentMessage().startswith("Not bendable") and "loop" in bar.currentMessage()
     drag(qtbot, canvas, view_point(canvas, 60, 15), view_point(canvas, 90, 20))  # nothing selected yet
-    assert len(messages) == 1 and "no joint selected" in messages[0][1]
+    wait_idle(qtbot, window)
+    assert window.model.selection is not None  # the joint nearest to the press was picked
+    assert "loop" in bar.currentMessage() and window.model.preview is None
     qtbot.mouseClick(vp, left(), pos=view_point(canvas, 60, 22.5))
     assert window.model.selection is not None
     drag(qtbot, canvas, view_point(canvas, 60, 14), view_point(canvas, 90, 20))
     wait_idle(qtbot, window)
-    assert len(messages) == 2 and "loop" in messages[1][1]
+    assert "loop" in bar.currentMessage()
     assert window.model.document is doc and doc.operations == () and same_figure(doc.figure, before)
     # a click on nothing clears the selection and says so in the status bar
     qtbot.mouseClick(vp, left(), pos=view_point(canvas, 2, 2))
     assert window.model.selection is None and "nothing under the cursor" in window.statusBar().currentMessage()
-    assert len(messages) == 2
+    assert messages == []  # not one box
+
+
+def test_drag_before_picking_turns_the_joint_nearest_to_the_press(qtbot, window, t_png, messages):
+    doc = open_and_wait(qtbot, window, t_png)
+    canvas = window.canvas
+    assert window.model.selection is None
+    drag(qtbot, canvas, view_point(canvas, *TIP), view_point(canvas, 215.0, 70.0))
+    wait_idle(qtbot, window)
+    assert messages == [] and len(window.model.document.operations) == 1 and doc.operations == ()
 
 
 def test_space_and_drag_pans_without_editing(qtbot, window, t_png):
@@ -167,10 +187,10 @@ def test_slow_work_runs_off_the_ui_thread(qtbot, window, t_png, monkeypatch):
     real = EditDocument.from_image
     threads = []
 
-    def slow(path, mask_options=None):
+    def slow(path, mask_options=None, **options):
         threads.append(threading.current_thread())
         time.sleep(0.6)
-        return real(path, mask_options)
+        return real(path, mask_options, **options)
 
     monkeypatch.setattr(EditDocument, "from_image", staticmethod(slow))
     t0 = time.perf_counter()

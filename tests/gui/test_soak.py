@@ -32,8 +32,8 @@ from shiboken6 import isValid
 
 from medialedit.core.deform import Cut
 from medialedit.core.deform.pick import MAX_SHARED_CUTS as MAX_CUTS
-from medialedit.core.edit.document import EditDocument
-from medialedit.core.shape.geometry import rotate_points
+from medialedit.core.edit import EditDocument
+from medialedit.core.shape import rotate_points
 from medialedit.gui import jobs as jobs_module
 from medialedit.gui.app import REPO_EXAMPLES, default_example
 from medialedit.gui.dragging import Dragging
@@ -186,8 +186,8 @@ def run_session(qtbot, window, script, drags, joints, exceptions, swallowed, mes
 
 def assert_bounded(samples: list[dict[str, int]], script: Script) -> None:
     """No count grows with the drags: the items constant (the children within two), the caches within their
-    bounds, the live wrappers no more after the 100th drag than after the 40th (the list of finished jobs is
-    full by then), the undo commands and cuts only as many as the undo entries need."""
+    bounds, the live wrappers no more after the 100th drag than once the list of finished jobs is full, the undo
+    commands and cuts only as many as the undo entries need."""
     first = samples[0]
     # what other objects of the test session (earlier tests' windows, waiting for the collector) hold is
     # constant: the Python counts are judged against the first census
@@ -207,7 +207,11 @@ def assert_bounded(samples: list[dict[str, int]], script: Script) -> None:
         # ones, the document's preview cut)
         assert s["live undo commands"] - s["undo entries"] <= extra_commands, samples
         assert s["live cuts"] - s["undo entries"] - s["cached cuts"] <= extra_cuts, samples
-    late = samples[3:] or samples[-1:]
+    # from the census where the list of finished jobs is full (undo and redo start no job when the picture to
+    # show is kept, so that takes some drags)
+    full = [i for i, s in enumerate(samples) if s["retired jobs"] >= jobs_module.RETIRED]
+    late = samples[full[0] if full else 3 :]
+    assert len(late) >= 2, samples
     for kind in ("live QObjects", "live graphics items", "live pixmaps"):
         assert max(s[kind] for s in late) <= late[0][kind] + 2, (kind, samples)
     assert samples[-1]["undo entries"] == script.entries
