@@ -10,8 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from benchmarks.harness import Context, median_ms, table, verdict
-from medialedit.core.raster.boundary import trace_boundary
-from medialedit.core.raster.image import SourceImage, figure_mask
+from medialedit.core.raster import SourceImage, figure_mask, trace_boundary
 
 TARGET_RATIO = 0.1
 TARGET_SCALE = 4

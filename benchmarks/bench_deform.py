@@ -14,11 +14,10 @@ import numpy as np
 
 from benchmarks.harness import Context, median_ms, table, verdict
 from medialedit.core.deform import cut_fragment, resolve_joint
-from medialedit.core.edit.document import EditDocument, Rotation
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.output.render import render, render_preview
-from medialedit.core.raster.boundary import trace_boundary
-from medialedit.core.raster.image import SourceImage
+from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.medial import build_skeleton
+from medialedit.core.output import render, render_preview
+from medialedit.core.raster import SourceImage, trace_boundary
 
 PREVIEW_TARGET_MS = 5.0
 FULL_TARGET_MS = 60.0

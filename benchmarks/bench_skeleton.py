@@ -17,10 +17,8 @@ import numpy as np
 import pyvoronoi
 
 from benchmarks.harness import Context, median_ms, table, verdict
-from medialedit.core.medial.segments import prepare_input
-from medialedit.core.medial.skeleton import build_skeleton
-from medialedit.core.medial.voronoi import voronoi_diagram
-from medialedit.core.raster.boundary import trace_boundary
+from medialedit.core.medial import build_skeleton, prepare_input, voronoi_diagram
+from medialedit.core.raster import trace_boundary
 
 SPEEDUP_TARGETS = {4: 10.0, 8: 30.0}
 BARE_TARGET = 3.0

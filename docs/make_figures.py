@@ -31,11 +31,17 @@ if str(ROOT) not in sys.path:  # run as a script from a checkout, without instal
 
 from medialedit.core.deform import cut_fragment, resolve_joint  # noqa: E402
 from medialedit.core.files import write_atomic  # noqa: E402
-from medialedit.core.medial.prune import prune  # noqa: E402
-from medialedit.core.medial.skeleton import Skeleton, build_skeleton  # noqa: E402
-from medialedit.core.raster.boundary import trace_boundary  # noqa: E402
-from medialedit.core.raster.image import figure_mask, read_image  # noqa: E402
-from medialedit.core.shape.geometry import rotate_geometry, rotate_points  # noqa: E402
+from medialedit.core.medial import (  # noqa: E402
+    Skeleton,
+    build_skeleton,
+    prune,  # noqa: E402
+)
+from medialedit.core.raster import (  # noqa: E402
+    figure_mask,
+    read_image,
+    trace_boundary,  # noqa: E402
+)
+from medialedit.core.shape import rotate_geometry, rotate_points  # noqa: E402
 
 OUT = ROOT / "docs" / "figures"
 SS = 4  # supersampling factor

@@ -12,13 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from medialedit.core.edit.document import EditDocument, Rotation
-from medialedit.core.errors import MedialEditError
-
-try:  # the contract (docs/architecture.md) puts export_png in core.render
-    from medialedit.core.output.export import export_png
-except ImportError:  # pragma: no cover - an older layout
-    from medialedit.core.output.export import export_png
+from medialedit.core import EditDocument, MedialEditError, Rotation, export_png
 
 HERE = Path(__file__).resolve().parent
 
