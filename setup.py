@@ -15,7 +15,7 @@ import sys
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
-SOURCES = ["voronoi.cpp", "funnel.cpp", "chains.cpp", "module.cpp"]
+SOURCES = ["voronoi.cpp", "funnel.cpp", "chains.cpp", "pairs.cpp", "module.cpp"]
 SOURCE_DIR = os.path.join("medialedit", "_native", "src")
 
 

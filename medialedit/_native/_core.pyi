@@ -14,3 +14,11 @@ def closed_paths(
     bflat: np.ndarray, wflat: np.ndarray, wp: int, table: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """((P, 2) points, (K + 1,) offsets): the shortest closed path of every corridor."""
+
+def chains(
+    n_vertices: int, pieces: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(node_vertex, edge_nodes, piece_order, piece_flip, edge_piece_offsets) of the pieces' chains."""
+
+def box_pairs(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The pairs (i, j), i < j, of closed boxes lo[i]..hi[i] that overlap or touch, sorted by (i, j)."""

@@ -14,5 +14,7 @@ PYBIND11_MODULE(_core, m) {
           py::arg("table"), "closed_paths(bflat, wflat, wp, table) -> (points, offsets): each corridor's funnel.");
     m.def("chains", &medialedit::chains, py::arg("n_vertices"), py::arg("pieces"),
           "chains(n_vertices, pieces) -> (node_vertex, edge_nodes, piece_order, piece_flip, edge_piece_offsets).");
+    m.def("box_pairs", &medialedit::box_pairs, py::arg("lo"), py::arg("hi"),
+          "box_pairs(lo, hi) -> (i, j): the pairs i < j of closed boxes that overlap or touch, sorted.");
     m.attr("BOOST_VERSION") = BOOST_LIB_VERSION;
 }

@@ -25,4 +25,7 @@ py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_
 // Voronoi pieces (Q, 2) merged into graph edges through the vertices of degree 2.
 py::tuple chains(std::int64_t n_vertices, const IntArray& pieces);
 
+// Pairs (i < j) of closed boxes lo[i]..hi[i] that overlap or touch, sorted by (i, j).
+py::tuple box_pairs(const IntArray& lo, const IntArray& hi);
+
 }  // namespace medialedit

@@ -3,8 +3,9 @@
 See :mod:`medialedit.core.medial.voronoi` for the rules: integer figures go in as they are (scale 1), any other is
 multiplied by ``2**SCALE_BITS`` (1024), rounded and made valid again with ``shapely.set_precision``; repeated and
 collinear vertices are removed with exact integer tests, sides that another ring's vertex touches are split
-there, and the segments are checked exactly (candidate pairs from a shapely ``STRtree``, orientation tests in
-int64: exact since every coordinate stays below 2**30 in magnitude).
+there, and the segments are checked exactly (candidate pairs of touching bounding boxes from a sweep on the native
+core or a shapely ``STRtree``, orientation tests in int64: exact since every coordinate stays below 2**30 in
+magnitude).
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ import numpy as np
 import shapely
 import shapely.affinity
 
+from medialedit import _native
 from medialedit.core.errors import FigureError, SkeletonError
-from medialedit.core.shape import clean_ring
+from medialedit.core.shape import rings_kept
 
 SCALE_BITS = 10
 SCALE = float(2**SCALE_BITS)
@@ -81,60 +83,78 @@ def _ring_area2(xy: np.ndarray) -> int:
     return int((x * np.roll(y, -1) - np.roll(x, -1) * y).sum())
 
 
+def _rings_orientation(pts: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+    """The sign of the area of every integer ring ``pts[offsets[i]:offsets[i + 1]]``, exactly, all at once.
+
+    The shoelace sum runs in int64 on coordinates relative to each ring's first vertex; a ring whose sum could
+    leave int64 (``2 m E**2 >= 2**62`` for m vertices within E of the first) is summed in Python ints instead.
+    """
+    counts = np.diff(offsets)
+    ring_of = np.repeat(np.arange(len(counts)), counts)
+    rel = pts - pts[offsets[:-1]][ring_of] if len(pts) else pts
+    nxt = np.arange(len(pts)) + 1
+    last = offsets[1:][counts > 0] - 1
+    nxt[last] = offsets[:-1][counts > 0]
+    term = rel[:, 0] * rel[nxt, 1] - rel[nxt, 0] * rel[:, 1]
+    total = np.concatenate(([0], np.cumsum(term)))  # wraps modulo 2**64; differences are exact when they fit
+    area2 = total[offsets[1:]] - total[offsets[:-1]]
+    extent = np.zeros(len(counts))
+    np.maximum.at(extent, ring_of, np.abs(rel).max(axis=1, initial=0).astype(np.float64))
+    for k in np.flatnonzero(2.0 * counts * extent * extent >= 2.0**62).tolist():
+        area2[k] = np.sign(_ring_area2(pts[offsets[k] : offsets[k + 1]]))
+    return np.sign(area2)
+
+
 def _from_integer_polygons(polys: list[shapely.Polygon], scale: float) -> SegmentInput:
-    """Rings of integer-valued polygons (scaled units) -> SegmentInput; orientation fixed, rings cleaned."""
-    verts: list[np.ndarray] = []
-    nxt: list[np.ndarray] = []
-    ring_ids: list[np.ndarray] = []
-    poly_ids: list[np.ndarray] = []
-    shapes: list[shapely.Polygon] = []
-    start = 0
-    ring_no = 0
-    for poly in polys:
-        rings = [np.asarray(poly.exterior.coords)] + [np.asarray(r.coords) for r in poly.interiors]
-        out_rings = []
-        for k, coords in enumerate(rings):
-            xy = np.rint(coords[:-1, :2]).astype(np.int64)  # shapely rings repeat their first point at the end
-            xy = clean_ring(xy)
-            if len(xy) < 3:
-                if k == 0:
-                    break
-                continue
-            area2 = _ring_area2(xy)
-            if area2 == 0:
-                if k == 0:
-                    break
-                continue
-            # exterior counter-clockwise (positive area), holes clockwise: the figure on the left of each side
-            if (area2 > 0) != (k == 0):
-                xy = xy[::-1]
-            out_rings.append(xy)
-        if not out_rings:
-            continue
-        for xy in out_rings:
-            m = len(xy)
-            verts.append(xy)
-            nxt.append(start + (np.arange(m) + 1) % m)
-            ring_ids.append(np.full(m, ring_no))
-            poly_ids.append(np.full(m, len(shapes)))
-            start += m
-            ring_no += 1
-        shapes.append(shapely.Polygon(out_rings[0] / scale, [r / scale for r in out_rings[1:]]))
-    if not verts:
+    """Rings of integer-valued polygons (scaled units) -> SegmentInput; orientation fixed, rings cleaned.
+
+    All rings at once: cleaned with :func:`~medialedit.core.shape.rings_kept`; a ring left with fewer than three
+    vertices or no area is dropped, and with its exterior the whole polygon; exteriors end up counter-clockwise
+    in (x, y) numbers and holes clockwise (a reversed ring keeps its first vertex last).
+    """
+    rings, ring_poly = shapely.get_rings(np.asarray(polys, dtype=object), return_index=True)
+    sizes = shapely.get_num_coordinates(rings) - 1  # shapely rings repeat their first point at the end
+    coords = shapely.get_coordinates(rings)
+    closing = np.cumsum(sizes + 1) - 1
+    keep_coord = np.ones(len(coords), dtype=bool)
+    keep_coord[closing] = False
+    pts = np.rint(coords[keep_coord]).astype(np.int64)
+    offsets = np.concatenate(([0], np.cumsum(sizes)))
+    kept = np.flatnonzero(rings_kept(pts, offsets))
+    ring_of = np.repeat(np.arange(len(rings)), sizes)[kept]
+    pts = pts[kept]
+    counts = np.bincount(ring_of, minlength=len(rings))
+    offsets = np.concatenate(([0], np.cumsum(counts)))
+    area2 = _rings_orientation(pts, offsets)
+    exterior = np.concatenate(([True], ring_poly[1:] != ring_poly[:-1])) if len(rings) else np.zeros(0, bool)
+    usable = (counts >= 3) & (area2 != 0)
+    poly_ok = np.zeros(len(polys), dtype=bool)
+    poly_ok[ring_poly[exterior]] = usable[exterior]
+    ring_ok = usable & poly_ok[ring_poly]
+    if not ring_ok.any():
         raise FigureError("the figure has no area left after snapping it to the integer grid")
-    figure = shapes[0] if len(shapes) == 1 else shapely.MultiPolygon(shapes)
+    flip = (area2 > 0) != exterior
+    local = np.arange(len(pts)) - offsets[ring_of]
+    source = np.where(flip[ring_of], offsets[ring_of] + counts[ring_of] - 1 - local, np.arange(len(pts)))
+    take = np.flatnonzero(ring_ok[ring_of])
+    verts = pts[source[take]]
+    ring_old = ring_of[take]
+    ring_new = (np.cumsum(ring_ok) - 1)[ring_old]
+    poly_new = (np.cumsum(poly_ok) - 1)[ring_poly[ring_old]]
+    m = counts[ring_old]
+    start = np.arange(len(verts)) - local[take]
+    nxt = start + (local[take] + 1) % m
+    ring_geoms = shapely.linearrings(verts / scale, indices=ring_new)
+    shapes = shapely.polygons(ring_geoms, indices=(np.cumsum(poly_ok) - 1)[ring_poly[ring_ok]])
+    figure = shapes[0] if len(shapes) == 1 else shapely.multipolygons(shapes)
     return SegmentInput(
-        figure=figure,
-        scale=scale,
-        vertices=np.concatenate(verts),
-        next=np.concatenate(nxt),
-        ring=np.concatenate(ring_ids),
-        polygon=np.concatenate(poly_ids),
+        figure=figure, scale=scale, vertices=verts, next=nxt.astype(np.int64), ring=ring_new.astype(np.int64),
+        polygon=poly_new.astype(np.int64),
     )
 
 
 def _coords_of(polys: list[shapely.Polygon]) -> np.ndarray:
-    return shapely.get_coordinates(shapely.MultiPolygon(polys)) if polys else np.zeros((0, 2))
+    return shapely.get_coordinates(np.asarray(polys, dtype=object)) if polys else np.zeros((0, 2))
 
 
 def prepare_input(figure) -> SegmentInput:
@@ -156,10 +176,10 @@ def prepare_input(figure) -> SegmentInput:
     if not np.all(np.isfinite(coords)):
         raise FigureError("the figure has NaN or infinite coordinates")
     integer = bool(np.all(coords == np.rint(coords)))
-    if integer and np.abs(coords).max(initial=0) <= MAX_SCALED and all(p.is_valid for p in polys):
+    if integer and np.abs(coords).max(initial=0) <= MAX_SCALED and bool(shapely.is_valid(polys).all()):
         try:
-            prepared = _split_at_touches(_from_integer_polygons(polys, 1.0))
-            if not segment_problems(*prepared.segments()):
+            prepared, problems = _split_and_check(_from_integer_polygons(polys, 1.0))
+            if not problems:
                 return prepared
         except FigureError:
             pass
@@ -175,8 +195,7 @@ def prepare_input(figure) -> SegmentInput:
     if not geom.is_valid:
         geom = shapely.make_valid(geom)
     geom = shapely.set_precision(geom, 1.0)  # rounds to the grid and keeps the result valid
-    prepared = _split_at_touches(_from_integer_polygons(_polygons(geom), scale))
-    problems = segment_problems(*prepared.segments())
+    prepared, problems = _split_and_check(_from_integer_polygons(_polygons(geom), scale))
     if problems:
         raise SkeletonError(f"the figure's outline is broken even after repair ({problems[0]})")
     return prepared
@@ -199,14 +218,18 @@ def _strictly_inside(ax, ay, bx, by, px, py, o) -> np.ndarray:
 
 
 def _pair_orientations(a: np.ndarray, b: np.ndarray):
-    """Candidate pairs (i < j) of segments with overlapping bounding boxes and their four orientations."""
-    boxes = shapely.box(
-        np.minimum(a[:, 0], b[:, 0]), np.minimum(a[:, 1], b[:, 1]),
-        np.maximum(a[:, 0], b[:, 0]), np.maximum(a[:, 1], b[:, 1]),
-    )
-    i, j = shapely.STRtree(boxes).query(boxes)
-    keep = i < j
-    i, j = i[keep], j[keep]
+    """Candidate pairs (i < j, sorted) of segments with overlapping or touching bounding boxes and their four
+    orientations. The pairs come from the native core's sweep when it is in use, else from a shapely STRtree."""
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    if _native.core is not None:
+        i, j = _native.core.box_pairs(lo, hi)
+    else:
+        boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+        i, j = shapely.STRtree(boxes).query(boxes)
+        keep = i < j
+        i, j = i[keep], j[keep]
+        order = np.lexsort((j, i))
+        i, j = i[order], j[order]
     ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
     cx, cy, dx, dy = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
     o1 = _orient(ax, ay, bx, by, cx, cy)
@@ -216,11 +239,25 @@ def _pair_orientations(a: np.ndarray, b: np.ndarray):
     return i, j, o1, o2, o3, o4
 
 
-def _split_at_touches(inp: SegmentInput) -> SegmentInput:
-    """Split sides where a vertex of another ring touches them (a hole touching the exterior at one point, as
-    valid polygons allow): Boost wants segments to meet at shared endpoints only. The figure is unchanged."""
+def _split_and_check(inp: SegmentInput) -> tuple[SegmentInput, list[str]]:
+    """:func:`_split_at_touches`, then :func:`segment_problems` of the result; the candidate pairs and their
+    orientations are found once when nothing needs splitting (the common case)."""
     a, b = inp.segments()
-    i, j, o1, o2, o3, o4 = _pair_orientations(a, b)
+    if len(a) == 0:
+        return inp, ["no segments"]
+    pairs = _pair_orientations(a, b)
+    split = _split_at_touches(inp, pairs)
+    if split is inp:
+        return inp, segment_problems(a, b, pairs=pairs)
+    return split, segment_problems(*split.segments())
+
+
+def _split_at_touches(inp: SegmentInput, pairs: tuple | None = None) -> SegmentInput:
+    """Split sides where a vertex of another ring touches them (a hole touching the exterior at one point, as
+    valid polygons allow): Boost wants segments to meet at shared endpoints only. The figure is unchanged; the
+    input itself comes back when nothing is split. ``pairs`` are :func:`_pair_orientations` of its segments."""
+    a, b = inp.segments()
+    i, j, o1, o2, o3, o4 = _pair_orientations(a, b) if pairs is None else pairs
     seg_parts: list[np.ndarray] = []
     pts_parts: list[np.ndarray] = []
     for s_idx, o, p in (
@@ -252,13 +289,14 @@ def _split_at_touches(inp: SegmentInput) -> SegmentInput:
     return SegmentInput(figure=inp.figure, scale=inp.scale, vertices=verts, next=nxt, ring=ring, polygon=polygon)
 
 
-def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5) -> list[str]:
+def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tuple | None = None) -> list[str]:
     """Exact checks of integer segments against Boost's input rules; an empty list means all is well.
 
     Parameters
     ----------
     a, b : (n, 2) integer start and end points (|coordinate| < 2**30).
     limit : at most this many problems are described.
+    pairs : the candidate pairs and orientations of these segments (``_pair_orientations(a, b)``), when known.
 
     Returns
     -------
@@ -283,7 +321,7 @@ def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5) -> list[st
         problems.append(f"duplicate segment ({a[i, 0]}, {a[i, 1]})-({b[i, 0]}, {b[i, 1]})")
     if problems:
         return problems[:limit]
-    i, j, o1, o2, o3, o4 = _pair_orientations(a, b)
+    i, j, o1, o2, o3, o4 = _pair_orientations(a, b) if pairs is None else pairs
     ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
     cx, cy, dx, dy = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
     crossing = (o1 * o2 < 0) & (o3 * o4 < 0)

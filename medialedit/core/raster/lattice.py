@@ -253,24 +253,105 @@ def ring_loops(
     figure (black) or inside it (white); no boxes means nothing was lost.
     """
     rings, boxes = _clean_flat(*paths) if isinstance(paths, tuple) else _clean(paths)
-    out = []
-    for ring, lost in zip(rings, boxes, strict=True):
-        pieces = split_loops(ring) if len(ring) >= 3 else [ring]
-        if len(pieces) > 1:
-            cleaned, more = _clean(pieces)
-            lost.extend(box for found in more for box in found)
+    return [(_ring_pieces(ring, lost), lost) for ring, lost in zip(rings, boxes, strict=True)]
+
+
+def _ring_pieces(ring: list[tuple[int, int]], lost: list[Box]) -> list[list[tuple[int, int]]]:
+    """The loops of area of one cleaned ring (split where it touches itself, cleaned again); adds to ``lost``
+    the boxes of whatever of zero width goes."""
+    pieces = split_loops(ring) if len(ring) >= 3 else [ring]
+    if len(pieces) > 1:
+        cleaned, more = _clean(pieces)
+        lost.extend(box for found in more for box in found)
+    else:
+        cleaned = pieces
+    loops = []
+    for piece, loop in zip(pieces, cleaned, strict=True):
+        if len(loop) >= 3 and signed_area2(loop) != 0:
+            loops.append(loop)
+        elif piece:
+            lost.append(_box(piece))
+    if len(pieces) > 1:
+        lost.extend((x, y, x, y) for x, y in set(pieces[0]) & set(p for q in pieces[1:] for p in q))
+    return loops
+
+
+#: A corridor's loops of area as (m, 2) int64 arrays, the sign of each one's area, and the boxes of what it lost.
+CorridorLoops = tuple[list[np.ndarray], list[int], list[Box]]
+
+
+def corridor_loops(paths: list[list[tuple[int, int]]] | FlatPaths) -> list[CorridorLoops]:
+    """:func:`ring_loops` with each loop as an (m, 2) int64 array and the sign of its area (+1 outer, -1 hole).
+
+    The same loops and boxes, found for all rings at once: only a ring that touches itself (a repeated vertex
+    after cleaning) goes through :func:`ring_loops`' own splitting, ring by ring.
+    """
+    if isinstance(paths, tuple):
+        pts, offsets = paths
+    else:
+        offsets = np.concatenate(([0], np.cumsum([len(r) for r in paths]))).astype(np.int64)
+        pts = np.array([p for r in paths for p in r], dtype=np.int64).reshape(-1, 2)
+    n_rings = len(offsets) - 1
+    kept = np.flatnonzero(rings_kept(pts, offsets))
+    ring_of = np.repeat(np.arange(n_rings), np.diff(offsets))[kept]
+    counts = np.bincount(ring_of, minlength=n_rings)
+    boxes: list[list[Box]] = [[] for _ in range(n_rings)]
+    if len(kept) < len(pts):
+        for ring, box in _spike_boxes(pts, offsets, kept, ring_of, counts):
+            boxes[ring].append(box)
+    clean = pts[kept]
+    bounds = np.concatenate(([0], np.cumsum(counts)))
+    sign = _area_signs(clean, bounds, ring_of)
+    touches = _touching_rings(clean, ring_of, n_rings)
+    nonempty = counts > 0
+    lo = np.zeros((n_rings, 2), dtype=np.int64)
+    hi = np.zeros((n_rings, 2), dtype=np.int64)
+    if len(clean):
+        lo[nonempty] = np.minimum.reduceat(clean, bounds[:-1][nonempty])
+        hi[nonempty] = np.maximum.reduceat(clean, bounds[:-1][nonempty])
+    simple = (counts >= 3) & (sign != 0) & ~touches
+    out: list[CorridorLoops] = []
+    for k, (s, e, ok, slow, empty) in enumerate(
+        zip(bounds[:-1].tolist(), bounds[1:].tolist(), simple.tolist(), (touches & (counts >= 3)).tolist(),
+            (~nonempty).tolist(), strict=True)
+    ):
+        if ok:
+            out.append(([clean[s:e]], [int(sign[k])], boxes[k]))
+        elif slow:
+            loops = _ring_pieces(list(map(tuple, clean[s:e].tolist())), boxes[k])
+            out.append(([np.array(q, dtype=np.int64) for q in loops], [1 if signed_area2(q) > 0 else -1 for q in loops],
+                        boxes[k]))
         else:
-            cleaned = pieces
-        loops = []
-        for piece, loop in zip(pieces, cleaned, strict=True):
-            if len(loop) >= 3 and signed_area2(loop) != 0:
-                loops.append(loop)
-            elif piece:
-                lost.append(_box(piece))
-        if len(pieces) > 1:
-            lost.extend((x, y, x, y) for x, y in set(pieces[0]) & set(p for q in pieces[1:] for p in q))
-        out.append((loops, lost))
+            if not empty:
+                boxes[k].append((*lo[k].tolist(), *hi[k].tolist()))
+            out.append(([], [], boxes[k]))
     return out
+
+
+def _area_signs(pts: np.ndarray, bounds: np.ndarray, ring_of: np.ndarray) -> np.ndarray:
+    """The sign of the area of each ring ``pts[bounds[k]:bounds[k + 1]]`` (lattice points), exactly: int64
+    shoelace sums relative to each ring's first vertex, exact while the rings lie within 2**29 of it."""
+    n = len(pts)
+    if not n:
+        return np.zeros(len(bounds) - 1, dtype=np.int64)
+    counts = np.diff(bounds)
+    rel = pts - pts[bounds[:-1][ring_of]]
+    nxt = np.arange(1, n + 1)
+    nxt[bounds[1:][counts > 0] - 1] = bounds[:-1][counts > 0]
+    term = rel[:, 0] * rel[nxt, 1] - rel[nxt, 0] * rel[:, 1]
+    total = np.concatenate(([0], np.cumsum(term)))
+    return np.sign(total[bounds[1:]] - total[bounds[:-1]])
+
+
+def _touching_rings(pts: np.ndarray, ring_of: np.ndarray, n_rings: int) -> np.ndarray:
+    """(n_rings,) bool: the rings in which some vertex appears twice."""
+    touches = np.zeros(n_rings, dtype=bool)
+    if len(pts) > 1:
+        order = np.lexsort((pts[:, 1], pts[:, 0], ring_of))
+        r, p = ring_of[order], pts[order]
+        same = (r[1:] == r[:-1]) & np.all(p[1:] == p[:-1], axis=1)
+        touches[r[1:][same]] = True
+    return touches
 
 
 def _box(points: list[tuple[int, int]]) -> Box:

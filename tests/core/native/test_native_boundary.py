@@ -89,3 +89,32 @@ def test_bad_arrays_are_refused(native):
     flat = np.arange(4, dtype=np.int64)
     with pytest.raises(ValueError, match="out of bounds"):
         native.closed_paths(flat, flat, 5, np.array([[0, 9, 1, 0]], dtype=np.int64))
+
+
+def _as_lists(found):
+    """corridor_loops' output in ring_loops' form (loops as lists of (x, y)), with the area signs apart."""
+    return [([list(map(tuple, q.tolist())) for q in loops], lost) for loops, _, lost in found], [
+        signs for _, signs, _ in found
+    ]
+
+
+@given(MASKS)
+def test_vectorized_corridor_loops_are_ring_loops(switch, spec):
+    """corridor_loops (all rings at once) gives ring_loops' loops and boxes, with their areas' signs, whether the
+    paths come as the native core's flat arrays or as the pure path's lists."""
+    padded = _pad(_random_mask(*spec))
+    bs, ws, corridors = lattice.walk_corridors(padded)
+    (flat, listed) = switch(lattice.closed_paths, bs, ws, padded.shape[1], corridors)
+    expected = lattice.ring_loops(listed)
+    for paths in (flat, listed):
+        loops, signs = _as_lists(lattice.corridor_loops(paths))
+        assert loops == expected
+        for (rings, _), sign in zip(expected, signs, strict=True):
+            assert sign == [1 if lattice.signed_area2(r) > 0 else -1 for r in rings]
+
+
+def test_corridor_loops_split_a_ring_that_touches_itself():
+    eight = [(0, 0), (2, 0), (2, 2), (4, 2), (4, 4), (2, 4), (2, 2), (0, 2)]
+    loops, signs, lost = lattice.corridor_loops([eight])[0]
+    assert [q.tolist() for q in loops] == [list(map(list, q)) for q in lattice.ring_loops([eight])[0][0]]
+    assert len(loops) == 2 and signs == [1, 1] and (2, 2, 2, 2) in lost
