@@ -10,31 +10,24 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QBrush, QColor, QKeyEvent, QMouseEvent, QPainter, QPen, QWheelEvent
-from PySide6.QtWidgets import (
-    QGraphicsItem,
-    QGraphicsPathItem,
-    QGraphicsPixmapItem,
-    QGraphicsRectItem,
-    QGraphicsScene,
-    QGraphicsView,
-)
+from PySide6.QtGui import QBrush, QColor, QKeyEvent, QMouseEvent, QPen
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsRectItem, QGraphicsScene
 
 from medialedit.core.errors import MedialEditError
 from medialedit.gui import drawing
+from medialedit.gui.image_layer import ImageLayer
 from medialedit.gui.layers import OUTLINE, CirclesLayer, OverlayLayer, SkeletonLayer, cosmetic
 from medialedit.gui.model import ViewerModel
 from medialedit.gui.signals import ModelSignals
 from medialedit.gui.state import Mode
+from medialedit.gui.view import MAX_SCALE, MIN_SCALE, ZOOM_STEP, ZoomView
 
 PICK_PIXELS = 10.0  # how near (screen pixels) the skeleton a click picks a joint
 DRAG_PIXELS = 4.0  # how far (screen pixels) the mouse must move with the button down to start a drag
-ZOOM_STEP = 1.25
-MIN_SCALE, MAX_SCALE = 0.02, 200.0
 SHEET_LIMITS = (256, 4096)  # the smallest and largest side (px) of a new drawing's blank sheet
 
 
-class Canvas(QGraphicsView):
+class Canvas(ZoomView):
     """The view of a :class:`ViewerModel` (refreshed on its ``signals``); scene coordinates are image
     coordinates."""
 
@@ -43,20 +36,11 @@ class Canvas(QGraphicsView):
     polygon_closed = Signal(object)  # (N, 2) vertices of a drawn polygon
     failed = Signal(str)  # a one-line message for the user (a message box)
     notice = Signal(str)  # a passing remark (the status bar)
-    zoom_changed = Signal(float)  # screen pixels per image pixel
 
     def __init__(self, model: ViewerModel, signals: ModelSignals, parent=None) -> None:
         super().__init__(parent)
         self.model = model
         self.setScene(QGraphicsScene(self))
-        self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
-        self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
-        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
-        self.setBackgroundBrush(QBrush(QColor(96, 96, 100)))
-        # no scroll bars (pan with the middle button or space + drag): the view never jumps when one would appear
-        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
-        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.setMouseTracking(True)
         self.viewport().setMouseTracking(True)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
@@ -69,9 +53,7 @@ class Canvas(QGraphicsView):
         self.paper_item.setPen(QPen(Qt.PenStyle.NoPen))
         self.paper_item.setZValue(-1)
         self.scene().addItem(self.paper_item)
-        self.image_item = QGraphicsPixmapItem()
-        self.image_item.setOffset(-0.5, -0.5)  # pixel centres at integers
-        self.image_item.setTransformationMode(Qt.TransformationMode.FastTransformation)
+        self.image_item = ImageLayer()  # after an edit, only the changed window is uploaded again
         self.outline_item = QGraphicsPathItem()
         self.outline_item.setPen(cosmetic(OUTLINE, 1.5, ratio=self.devicePixelRatioF()))
         self.circles_item = CirclesLayer(model)
@@ -93,6 +75,7 @@ class Canvas(QGraphicsView):
         self._panning: QPointF | None = None
         self._space = False
         self._last: tuple[float, float] | None = None  # the cursor during a drag (image coordinates)
+        self._stale: set[str] = set()  # hidden skeleton layers not rebuilt since the document or pruning changed
 
         signals.document_changed.connect(self._on_document)
         signals.image_changed.connect(self._on_image)
@@ -131,57 +114,44 @@ class Canvas(QGraphicsView):
         self.viewport().update()
 
     def _on_image(self) -> None:
-        rgba = self.model.doc.image
-        if rgba is None:
-            self.image_item.setPixmap(drawing.QPixmap())
+        picture = self.model.doc.image
+        self.image_item.show(picture)
+        if picture is None:
             self.overlay.set_image(None, QColor(255, 255, 255))
         else:
-            pixmap = drawing.rgba_pixmap(rgba)
-            self.image_item.setPixmap(pixmap)
-            self.overlay.set_image(pixmap, drawing.background_colour(rgba))
+            self.overlay.set_image(self.image_item.pixmap(), self.image_item.background)
         self.viewport().update()
 
+    def _skeleton_layers(self) -> dict[str, SkeletonLayer | CirclesLayer]:
+        return {"pruned": self.pruned_item, "full": self.full_item, "circles": self.circles_item}
+
     def _on_prune(self) -> None:
-        self.pruned_item.rebuild()
-        self.full_item.rebuild()
-        self.circles_item.rebuild()
+        """The skeleton layers follow the document and the pruning; hidden ones are rebuilt when next shown."""
+        layers = self.model.view.layers
+        for name, item in self._skeleton_layers().items():
+            self._stale.discard(name)
+            if layers[name]:
+                item.rebuild()
+            else:
+                self._stale.add(name)
 
     def _on_layers(self) -> None:
         layers = self.model.view.layers
         self.image_item.setVisible(layers["image"])
         self.overlay.show_image = layers["image"]
         self.outline_item.setVisible(layers["outline"])
-        self.pruned_item.setVisible(layers["pruned"])
-        self.full_item.setVisible(layers["full"])
-        self.circles_item.setVisible(layers["circles"])
+        for name, item in self._skeleton_layers().items():
+            if layers[name] and name in self._stale:
+                self._stale.discard(name)
+                item.rebuild()
+            item.setVisible(layers[name])
 
     # -------------------------------------------------------------- zoom and pan
-    def scale_factor(self) -> float:
-        """Screen pixels per image pixel."""
-        return float(self.transform().m11())
-
     def sheet_size(self) -> tuple[int, int]:
         """A blank sheet for a new drawing: the view's size in pixels at 100 % (within :data:`SHEET_LIMITS`)."""
         lo, hi = SHEET_LIMITS
         vp = self.viewport().size()
         return (min(hi, max(lo, vp.width() - 16)), min(hi, max(lo, vp.height() - 16)))
-
-    def actual_size(self) -> None:
-        """Zoom to 100 % (one image pixel per screen pixel), about the centre of the view."""
-        self.zoom(1.0 / max(self.scale_factor(), 1e-9))
-
-    def zoom(self, factor: float, around: QPointF | None = None) -> None:
-        """Zoom by ``factor`` (within limits), keeping the image point under viewport position ``around`` (by
-        default the centre of the view) where it is."""
-        s = self.scale_factor()
-        factor = min(max(factor, MIN_SCALE / s), MAX_SCALE / s)
-        pos = QPointF(self.viewport().rect().center()) if around is None else QPointF(around)
-        fixed = self.mapToScene(pos.toPoint())
-        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
-        self.scale(factor, factor)
-        moved = QPointF(self.mapFromScene(fixed)) - pos
-        self._pan_by(moved * -1.0)
-        self.zoom_changed.emit(self.scale_factor())
 
     def fit(self) -> None:
         """Fit the image (or the blank sheet) to the window."""
@@ -189,17 +159,6 @@ class Canvas(QGraphicsView):
         w, h = self.model.doc.blank_size if doc is None else (int(v) for v in doc.size)
         self.fitInView(QRectF(-0.5, -0.5, w, h).adjusted(-4, -4, 4, 4), Qt.AspectRatioMode.KeepAspectRatio)
         self.zoom_changed.emit(self.scale_factor())
-
-    def wheelEvent(self, event: QWheelEvent) -> None:
-        steps = event.angleDelta().y() / 120.0
-        if steps:
-            self.zoom(ZOOM_STEP**steps, event.position())
-        event.accept()
-
-    def _pan_by(self, delta: QPointF) -> None:
-        h, v = self.horizontalScrollBar(), self.verticalScrollBar()
-        h.setValue(h.value() - int(round(delta.x())))
-        v.setValue(v.value() - int(round(delta.y())))
 
     # -------------------------------------------------------------------- mouse
     def tolerance(self) -> float:
@@ -234,7 +193,7 @@ class Canvas(QGraphicsView):
         pos, x, y = self._scene_xy(event)
         self.cursor_moved.emit(x, y)
         if self._panning is not None:
-            self._pan_by(pos - self._panning)
+            self.pan_by(pos - self._panning)
             self._panning = pos
             return
         m = self.model
@@ -398,6 +357,9 @@ class Canvas(QGraphicsView):
             self.failed.emit("a polygon needs at least three vertices: click to add more, Escape discards")
             return
         self.polygon_closed.emit(self.model.draft.take())
+
+
+__all__ = ["DRAG_PIXELS", "MAX_SCALE", "MIN_SCALE", "PICK_PIXELS", "SHEET_LIMITS", "ZOOM_STEP", "Canvas"]
 
 
 def _message(err: BaseException) -> str:

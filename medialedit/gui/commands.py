@@ -5,12 +5,11 @@ controller renders it before undoing or redoing), else :class:`~medialedit.gui.e
 
 from __future__ import annotations
 
-import numpy as np
 from PySide6.QtGui import QUndoCommand
 
 from medialedit.core.edit import EditDocument, Rotation
 from medialedit.gui.model import ViewerModel
-from medialedit.gui.pictures import Pictures
+from medialedit.gui.pictures import Picture, Pictures
 
 
 def rotation_text(rotation: Rotation, joint: tuple[float, float] | None = None) -> str:
@@ -35,7 +34,7 @@ class SwapCommand(QUndoCommand):
         after: EditDocument,
         text: str,
         *,
-        image: np.ndarray | None = None,
+        image: Picture | None = None,
         rebuild_ms: float | None = None,
         shown: bool = False,
         pictures: Pictures | None = None,
@@ -43,12 +42,12 @@ class SwapCommand(QUndoCommand):
         super().__init__(text)
         self.model, self.before, self.after = model, before, after
         self.pictures = pictures
-        self._first: tuple[np.ndarray | None, float | None] | None = (image, rebuild_ms)
+        self._first: tuple[Picture | None, float | None] | None = (image, rebuild_ms)
         self._skip = shown
         if pictures is not None and image is not None:
             pictures.put(after, image)
 
-    def _picture(self, document: EditDocument | None) -> np.ndarray | None:
+    def _picture(self, document: EditDocument | None) -> Picture | None:
         return None if self.pictures is None else self.pictures.get(document)
 
     def redo(self) -> None:  # noqa: D102

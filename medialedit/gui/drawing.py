@@ -7,7 +7,10 @@ covers the square [c - 0.5, c + 0.5] x [r - 0.5, r + 0.5].
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import shapely
 from PySide6.QtCore import QLineF, QPointF, Qt
 from PySide6.QtGui import QColor, QImage, QPainterPath, QPixmap, QPolygonF
 
@@ -86,16 +89,89 @@ def lines_of(segments: np.ndarray) -> list[QLineF]:
     return [QLineF(a, b, c, d) for a, b, c, d in np.asarray(segments).tolist()]
 
 
-def rgba_pixmap(rgba: np.ndarray) -> QPixmap:
-    """A pixmap of an (H, W, 4) uint8 straight-alpha image (the data is copied)."""
-    rgba = np.ascontiguousarray(rgba, dtype=np.uint8)
-    h, w = rgba.shape[:2]
-    image = QImage(rgba.data, w, h, 4 * w, QImage.Format.Format_RGBA8888)
-    return QPixmap.fromImage(image.copy())
+#: How far (screen pixels) a drawn polyline of :class:`Strokes` may stray from its pieces.
+STROKE_TOLERANCE_PX = 0.25
 
 
-def background_colour(rgba: np.ndarray) -> QColor:
-    """The median colour of the image's border pixels: what shows where a moving piece leaves the picture
-    during a drag (display only; the applied result comes from the core's render)."""
-    c = np.round(border_colour(rgba)).astype(int)
-    return QColor(int(c[0]), int(c[1]), int(c[2]), int(c[3]))
+class Strokes:
+    """Line pieces (K, 4) rows (x0, y0, x1, y1), drawn as polylines: consecutive pieces that meet are joined, and
+    each polyline is simplified to within :data:`STROKE_TOLERANCE_PX` screen pixels at the zoom it is drawn at
+    (made once per power of two of the zoom). A big image's skeleton has thousands of pieces a pixel long; wide
+    pens with round caps on each of them would cost a drag frame tens of milliseconds. Display only."""
+
+    def __init__(self, chords: np.ndarray) -> None:
+        self.chords = np.asarray(chords, dtype=float).reshape(-1, 4)
+        self._runs = _runs(self.chords)
+        self._drawn: dict[int, list[QPolygonF]] = {}
+
+    def __len__(self) -> int:
+        return len(self.chords)
+
+    def polylines(self, scale: float) -> list[QPolygonF]:
+        """The polylines to draw at ``scale`` screen pixels per image pixel."""
+        level = int(math.floor(math.log2(max(scale, 1e-6))))
+        drawn = self._drawn.get(level)
+        if drawn is None:
+            tolerance = STROKE_TOLERANCE_PX / 2.0**level
+            drawn = [_polygon(shapely.simplify(shapely.linestrings(run), tolerance, preserve_topology=False))
+                     if len(run) > 2 else _polygon(run) for run in self._runs]
+            self._drawn[level] = drawn
+        return drawn
+
+    def draw(self, painter, scale: float) -> None:
+        """Draw with the painter's pen."""
+        for poly in self.polylines(scale):
+            painter.drawPolyline(poly)
+
+
+def _runs(chords: np.ndarray) -> list[np.ndarray]:
+    """The points of the runs of consecutive pieces that meet (each piece's end is the next one's start)."""
+    if len(chords) == 0:
+        return []
+    breaks = np.flatnonzero(np.any(chords[1:, :2] != chords[:-1, 2:], axis=1)) + 1
+    runs = []
+    for part in np.split(chords, breaks):
+        runs.append(np.vstack([part[:, :2], part[-1:, 2:]]))
+    return runs
+
+
+def _polygon(points) -> QPolygonF:
+    coords = np.asarray(getattr(points, "coords", points), dtype=float).reshape(-1, 2)
+    return QPolygonF([QPointF(x, y) for x, y in coords.tolist()])
+
+
+#: The QImage format of 8-bit pixels by their number of channels (RGBA is straight alpha).
+IMAGE_FORMATS = {
+    1: QImage.Format.Format_Grayscale8,
+    3: QImage.Format.Format_RGB888,
+    4: QImage.Format.Format_RGBA8888,
+}
+
+
+def qimage(pixels: np.ndarray) -> QImage:
+    """A QImage over 8-bit pixels, without copying them: (H, W) grey as ``Format_Grayscale8``, (H, W, 3) RGB,
+    (H, W, 4) straight-alpha RGBA. The image keeps a reference to the array, whose rows must be contiguous
+    (a copy is made only when they are not)."""
+    a = np.asarray(pixels)
+    if a.dtype != np.uint8 or not (a.ndim == 2 or (a.ndim == 3 and a.shape[2] in (3, 4))):
+        raise ValueError(f"no image format for pixels of shape {a.shape} and type {a.dtype}")
+    if not a.flags.c_contiguous:
+        a = np.ascontiguousarray(a)
+    h, w = a.shape[:2]
+    channels = 1 if a.ndim == 2 else int(a.shape[2])
+    return QImage(a.data, w, h, int(a.strides[0]), IMAGE_FORMATS[channels])
+
+
+def upload(image: QImage) -> QPixmap:
+    """The pixmap of a whole image: the one full-size conversion the canvas makes, when a picture of another
+    image is shown."""
+    return QPixmap.fromImage(image)
+
+
+def background_colour(pixels: np.ndarray) -> QColor:
+    """The median colour of the border pixels of 8-bit grey, RGB or RGBA pixels: what shows where a moving
+    piece leaves the picture during a drag (display only; the applied result comes from the core's render)."""
+    c = np.round(np.atleast_1d(border_colour(pixels))).astype(int)
+    if len(c) == 1:
+        return QColor(int(c[0]), int(c[0]), int(c[0]))
+    return QColor(int(c[0]), int(c[1]), int(c[2]), int(c[3]) if len(c) > 3 else 255)

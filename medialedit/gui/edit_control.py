@@ -17,16 +17,24 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from medialedit.core.edit import EditDocument, Rotation
-from medialedit.core.errors import MedialEditError
-from medialedit.core.output import render
-from medialedit.core.raster import MaskOptions
+from medialedit.core.errors import ImageError, MedialEditError
+from medialedit.core.raster import MaskError, MaskOptions
 from medialedit.gui.commands import SwapCommand, rotation_text
-from medialedit.gui.edits import Built, apply_rotation, build
+from medialedit.gui.edits import Built, apply_rotation, build, render_picture
 from medialedit.gui.jobs import Job
+from medialedit.gui.pictures import Picture
 from medialedit.gui.state import Mode
 
 if TYPE_CHECKING:
     from medialedit.gui.window import MainWindow
+
+
+def editor_words(err: BaseException) -> BaseException:
+    """``err`` in the editor's terms: a mask refused for its alpha channel names the panel's checkbox, not the
+    command line's flag."""
+    if isinstance(err, MaskError) and "--ignore-alpha" in err.options:
+        return ImageError(f"{err.finding}: tick Binarization > Ignore alpha, then Rebuild figure")
+    return err
 
 
 def total_ms(job: Job | None) -> float:
@@ -54,6 +62,10 @@ class EditController:
 
         def done(built: Built) -> None:
             ms = total_ms(job)
+            if not built.changed:  # a turn by 0 degrees or a whole turn: the core records no step, nor do we
+                self.model.drag.cancel()
+                w.notice(f"{text}: nothing to do (a turn by 0 degrees or a whole turn changes nothing)", 5000)
+                return
             command = SwapCommand(self.model, doc, built.document, text, image=built.image, rebuild_ms=ms,
                                   pictures=w.pictures)
             w.files.inherit(doc, built.document)
@@ -104,14 +116,16 @@ class EditController:
         old = self.model.document
         if old is None or old.source is None or old.source.path is None or self.window.busy:
             return
-        pick = self.model.picking.last_click if self.window.panel.only_picked.isChecked() else None
-        options = MaskOptions(threshold=threshold, invert=invert, pick=pick)
+        panel = self.window.panel
+        pick = self.model.picking.last_click if panel.only_picked.isChecked() else None
+        ignore = panel.ignore_alpha.isChecked()
+        options = MaskOptions(threshold=threshold, invert=invert, ignore_alpha=ignore, pick=pick)
         path, limit = old.source.path, self.window.files.pixel_limit
         t = "auto" if threshold is None else f"{threshold:g}"
         at = "" if pick is None else f", the object at ({pick[0]:.0f}, {pick[1]:.0f})"
         self._replace(
             lambda report: EditDocument.from_image(path, mask_options=options, max_pixels=limit, progress=report),
-            f"Binarize (threshold {t}{', inverted' if invert else ''}{at})",
+            f"Binarize (threshold {t}{', inverted' if invert else ''}{', alpha ignored' if ignore else ''}{at})",
             "Binarization",
         )
 
@@ -132,7 +146,7 @@ class EditController:
                 then(built)
 
         job = w.jobs.start(lambda report: build(make, with_image=True, progress=report), done,
-                           lambda err: w.failed(err, what), title=what, progress=True,
+                           lambda err: w.failed(editor_words(err), what), title=what, progress=True,
                            on_cancelled=lambda: w.notice(f"{what} cancelled: the document is as it was", 5000))
 
     def undo(self) -> None:
@@ -157,8 +171,8 @@ class EditController:
             self._guarded(step, what)
             return
 
-        def done(rgba: np.ndarray) -> None:
-            w.pictures.put(document, rgba)
+        def done(picture: Picture) -> None:
+            w.pictures.put(document, picture)
             self._guarded(step, what)
 
         def failed(err: BaseException) -> None:
@@ -166,7 +180,7 @@ class EditController:
             self._guarded(step, what)
             w.failed(err, "Rendering")
 
-        w.jobs.start(lambda: render(document), done, failed, title=f"{what}: rendering the picture",
+        w.jobs.start(lambda: render_picture(document), done, failed, title=f"{what}: rendering the picture",
                      on_cancelled=lambda: w.notice(f"{what} cancelled", 4000))
 
     def _guarded(self, fn, what: str) -> None:
@@ -198,15 +212,16 @@ class Renderer:
         if doc is None or not doc_state.image_is_stale or (self._refused is not None and self._refused() is doc):
             return
 
-        def done(rgba: np.ndarray) -> None:
-            self.window.pictures.put(doc, rgba)
-            doc_state.set_image(rgba, doc)
+        def done(picture: Picture) -> None:
+            self.window.pictures.put(doc, picture)
+            doc_state.set_image(picture, doc)
 
         def failed(err: BaseException) -> None:
             self.refuse(doc)
             self.window.failed(err, "Rendering")
 
-        self.window.jobs.start(lambda: render(doc), done, failed, blocking=False, title="Rendering the picture")
+        self.window.jobs.start(lambda: render_picture(doc), done, failed, blocking=False,
+                               title="Rendering the picture")
 
 
-__all__ = ["EditController", "Renderer", "total_ms"]
+__all__ = ["EditController", "Renderer", "editor_words", "total_ms"]

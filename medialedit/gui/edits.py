@@ -19,11 +19,10 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.files import write_atomic
-from medialedit.core.output import render
+from medialedit.core.raster import MaskOptions
+from medialedit.gui.pictures import Picture, make_picture
 
 Progress = Callable[[float], None]
 #: The share of a job's progress bar given to building the document when its picture is rendered too.
@@ -44,16 +43,19 @@ class Built:
         The new document (never shown before, so nothing else reads it yet).
     ms : float
         How long the core took to build it, milliseconds (the window reports the job's total time).
-    image : (H, W, 4) uint8 array or None
-        Its picture, when the job rendered it.
+    image : Picture or None
+        Its picture, when the job rendered it (only the changed window is rendered).
     history : tuple of EditDocument
         For a session: the documents before each of its rotations, first the original (may be empty).
+    changed : bool
+        False when the edit changed nothing (a turn by 0 degrees or a whole turn): no undo entry then.
     """
 
     document: EditDocument
     ms: float
-    image: np.ndarray | None = None
+    image: Picture | None = None
     history: tuple[EditDocument, ...] = ()
+    changed: bool = True
 
 
 @dataclass(frozen=True)
@@ -98,7 +100,8 @@ def apply_rotation(
     Returns
     -------
     Built
-        The new document, the time the core took and its picture.
+        The new document, the time the core took and its picture; ``changed`` is False (and no picture is
+        rendered) when the core recorded no step (a turn by 0 degrees or a whole turn).
 
     Raises
     ------
@@ -109,9 +112,11 @@ def apply_rotation(
     t0 = time.perf_counter()
     new = document.snapshot()
     report(0.02)
-    new.apply(rotation)
+    if not new.apply(rotation):
+        report(1.0)
+        return Built(document, (time.perf_counter() - t0) * 1000.0, None, changed=False)
     report(BUILD_SHARE if with_image else 1.0)
-    image = render(new) if with_image else None
+    image = make_picture(new) if with_image else None
     report(1.0)
     return Built(new, (time.perf_counter() - t0) * 1000.0, image)
 
@@ -141,18 +146,19 @@ def build(
     t0 = time.perf_counter()
     document = make(lambda f: report(share * f))
     report(share)
-    image = render(document) if with_image else None
+    image = make_picture(document) if with_image else None
     report(1.0)
     return Built(document, (time.perf_counter() - t0) * 1000.0, image, session_history(document))
 
 
-def render_picture(document: EditDocument, progress: Progress | None = None) -> np.ndarray:
-    """The picture of ``document`` (the core's render), for a job that reports its progress."""
+def render_picture(document: EditDocument, progress: Progress | None = None) -> Picture:
+    """The picture of ``document`` (the core's render, as its changed window), for a job that reports its
+    progress."""
     report = progress or _quiet
     report(0.0)
-    rgba = render(document)
+    picture = make_picture(document)
     report(1.0)
-    return rgba
+    return picture
 
 
 def session_history(document: EditDocument) -> tuple[EditDocument, ...]:
@@ -217,19 +223,21 @@ def reduced_copy(path: str, factor: int) -> str:
 
 
 def open_document(path: str, progress: Progress | None = None, *, max_pixels: int | None = None,
-                  reduce: int = 1) -> EditDocument:
-    """The document of an image file (reduced by ``reduce`` first when above 1), or of a saved session."""
+                  reduce: int = 1, mask_options: MaskOptions | None = None) -> EditDocument:
+    """The document of an image file (reduced by ``reduce`` first when above 1, its mask made with
+    ``mask_options``), or of a saved session."""
     if path.lower().endswith(".json"):
         return EditDocument.load_session(path, max_pixels=max_pixels)
     if reduce > 1:
         path = reduced_copy(path, reduce)
         if progress is not None:
             progress(0.15)
-    return EditDocument.from_image(path, max_pixels=max_pixels, progress=progress)
+    return EditDocument.from_image(path, max_pixels=max_pixels, progress=progress, mask_options=mask_options)
 
 
 def probe_and_open(
-    path: str, limit: int, *, reduce: int = 1, progress: Progress | None = None
+    path: str, limit: int, *, reduce: int = 1, progress: Progress | None = None,
+    mask_options: MaskOptions | None = None,
 ) -> Built | TooBig:
     """Open ``path`` (with its picture) unless it is an image above ``limit`` pixels: then only its size.
 
@@ -243,12 +251,15 @@ def probe_and_open(
         Open the image reduced by this factor (after the user agreed).
     progress : callable, optional
         The job's progress.
+    mask_options : MaskOptions, optional
+        How to make the image's mask (default: the core's).
     """
     if reduce <= 1 and not path.lower().endswith(".json"):
         size = image_size(path)
         if size is not None and size[0] * size[1] > limit:
             return TooBig(path, size[0], size[1], limit, reduction_factor(size[0], size[1], limit))
-    return build(lambda report: open_document(path, report, max_pixels=limit, reduce=reduce),
+    return build(lambda report: open_document(path, report, max_pixels=limit, reduce=reduce,
+                                              mask_options=mask_options),
                  with_image=True, progress=progress)
 
 

@@ -214,7 +214,7 @@ class OverlayLayer(_Layer):
         self.pixmap: QPixmap | None = None
         self.background = QColor(255, 255, 255)
         self.show_image = True
-        self.side_lines: list[list[QLineF]] = []
+        self.side_lines: list[drawing.Strokes] = []
         self._paths: dict[int, tuple[object, QPainterPath]] = {}
 
     def set_image(self, pixmap: QPixmap | None, background: QColor) -> None:
@@ -264,14 +264,15 @@ class OverlayLayer(_Layer):
                     cx, cy = m.preview.cut.centre
                     painter.setTransform(preview_transform(float(cx), float(cy), m.preview.angle), True)
                 colour = QColor(SIDE_COLOURS[i % len(SIDE_COLOURS)])
+                scale = screen_scale(painter)
                 if i == sel.side_index:  # the side that turns: bold
                     painter.setPen(cosmetic(HALO, 6.0))
-                    painter.drawLines(lines)
+                    lines.draw(painter, scale)
                     painter.setPen(cosmetic(colour, 4.0))
                 else:  # the others: thin, over the radius colours
                     colour.setAlpha(210)
                     painter.setPen(cosmetic(colour, 1.5, Qt.PenStyle.DashLine))
-                painter.drawLines(lines)
+                lines.draw(painter, scale)
                 painter.restore()
             joint = self.shown_joint()
             p = joint.point
@@ -377,7 +378,7 @@ def preview_transform(cx: float, cy: float, angle: float) -> QTransform:
     return t
 
 
-def side_lines(skeleton: Skeleton, point: SkeletonPoint, side: Side, shown: np.ndarray | None) -> list[QLineF]:
+def side_lines(skeleton: Skeleton, point: SkeletonPoint, side: Side, shown: np.ndarray | None) -> drawing.Strokes:
     """The lines of ``side``'s fragment beyond ``point`` (the core's :func:`fragment_segments`), without the
     chords of the whole edges that pruning hides (``shown``: the shown edges, None for all)."""
     a, b, _returned = fragment_segments(skeleton, point, side)
@@ -389,4 +390,4 @@ def side_lines(skeleton: Skeleton, point: SkeletonPoint, side: Side, shown: np.n
             segs, _ = drawing.edge_segments(skeleton, np.array(hidden, dtype=int))
             drop = {tuple(row) for row in segs.tolist()}  # the very sample coordinates, so exact matches
             chords = chords[[tuple(row) not in drop for row in chords.tolist()]]
-    return drawing.lines_of(chords)
+    return drawing.Strokes(chords)

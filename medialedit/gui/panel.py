@@ -136,6 +136,10 @@ class Panel(QWidget):
         form.addRow("Threshold", row)
         self.invert = QCheckBox("figure is light on dark")
         form.addRow("Invert", self.invert)
+        self.ignore_alpha = QCheckBox("use the colours, not the alpha channel")
+        self.ignore_alpha.setToolTip("Tell the figure by its grey or colour values even when the image has an "
+                                     "alpha channel (for example one that is 0 everywhere)")
+        form.addRow("Ignore alpha", self.ignore_alpha)
         self.only_picked = QCheckBox("only the one last clicked")
         self.only_picked.setToolTip("Keep only the object under the last click on the canvas (a photo's clutter "
                                     "is left out)")
@@ -165,6 +169,7 @@ class Panel(QWidget):
                 if opts.threshold is not None:
                     self.threshold.setValue(float(opts.threshold))
                 self.invert.setChecked(bool(opts.invert))
+                self.ignore_alpha.setChecked(bool(opts.ignore_alpha))
                 self.only_picked.setChecked(getattr(opts, "pick", None) is not None)
         self._on_info()
         self._on_selection()

@@ -20,6 +20,7 @@ from medialedit.core.shape import figure_rings
 
 if TYPE_CHECKING:
     from medialedit.gui.model import ViewerModel
+    from medialedit.gui.pictures import Picture
 
 LAYERS: tuple[str, ...] = ("image", "outline", "pruned", "full", "circles")
 LAYER_TITLES: dict[str, str] = {
@@ -47,7 +48,7 @@ class DocumentState:
     def __init__(self, model: ViewerModel) -> None:
         self._model = model
         self.document: EditDocument | None = None
-        self.image: np.ndarray | None = None  # (H, W, 4) uint8: the core's render
+        self.image: Picture | None = None  # the core's render (the unedited pixels and the changed window)
         self.image_document: EditDocument | None = None  # the document ``image`` was rendered from
         self.rebuild_ms: float | None = None
         self.busy = False
@@ -55,7 +56,7 @@ class DocumentState:
         self.blank_size: tuple[int, int] = BLANK_SIZE
 
     def show(
-        self, document: EditDocument | None, *, rebuild_ms: float | None = None, image: np.ndarray | None = None
+        self, document: EditDocument | None, *, rebuild_ms: float | None = None, image: Picture | None = None
     ) -> None:
         """Show ``document`` (a new one, or the same again after a failure); clears selection, hover and drag.
 
@@ -65,7 +66,7 @@ class DocumentState:
             What to show (None: the blank sheet).
         rebuild_ms : float, optional
             How long building it took (shown in the panel).
-        image : (H, W, 4) uint8 array, optional
+        image : Picture, optional
             Its picture, when already rendered; otherwise the old picture stays until :meth:`set_image`.
         """
         m = self._model
@@ -82,12 +83,12 @@ class DocumentState:
         if new_image:
             m.events.image_changed.emit()
 
-    def set_image(self, rgba: np.ndarray | None, document: EditDocument | None) -> None:
+    def set_image(self, rgba: Picture | None, document: EditDocument | None) -> None:
         """The picture of ``document``; ignored unless that is the document shown (a late render).
 
         Parameters
         ----------
-        rgba : (H, W, 4) uint8 array or None
+        rgba : Picture or None
             The core's render.
         document : EditDocument or None
             The document it was rendered from.

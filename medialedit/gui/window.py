@@ -324,11 +324,11 @@ class MainWindow(QMainWindow):
 
     def _on_cursor(self, x: float, y: float) -> None:
         text = f"x {x:.1f}  y {y:.1f}"
-        rgba = self.model.doc.image
-        if self.model.document is not None and rgba is not None:
+        picture = self.model.doc.image
+        if self.model.document is not None and picture is not None:
             c, r = int(round(x)), int(round(y))
-            if 0 <= r < rgba.shape[0] and 0 <= c < rgba.shape[1]:
-                text += "  rgba(" + ", ".join(str(int(v)) for v in rgba[r, c]) + ")"
+            if 0 <= r < picture.shape[0] and 0 <= c < picture.shape[1]:
+                text += "  rgba(" + ", ".join(str(v) for v in picture.pixel(r, c)) + ")"
         self.coord_label.setText(text)
 
     # ------------------------------------------------------------------ messages

@@ -88,13 +88,13 @@ def test_binarize_invert_rebuild_shows_the_new_skeleton(qtbot, window, colour_pn
 
 # ---------------------------------------------------------------- item 3: honest times, progress, cancel
 def _slow_render(monkeypatch, seconds: float) -> None:
-    real = edits_module.render
+    real = edits_module.make_picture
 
     def slow(document):
         time.sleep(seconds)
         return real(document)
 
-    monkeypatch.setattr(edits_module, "render", slow)
+    monkeypatch.setattr(edits_module, "make_picture", slow)
 
 
 def test_the_status_bar_reports_the_total_time(qtbot, window, t_png, monkeypatch):

@@ -245,7 +245,7 @@ def test_a_picture_that_fails_is_one_message(qtbot, window, t_png, messages, mon
     def broken(document):
         raise MedialEditError("no picture today")
 
-    monkeypatch.setattr(edit_control, "render", broken)
+    monkeypatch.setattr(edit_control, "render_picture", broken)
     window.pictures.clear()  # as for pictures beyond the budget: undo renders the one to show
     window.act_undo.trigger()
     wait_idle(qtbot, window, timeout=5_000)

@@ -75,6 +75,7 @@ def test_run_editor_says_one_line_and_exits_2_before_any_window(monkeypatch, cap
 
 
 def test_a_start_up_error_shows_a_box_when_a_window_can_open(qtbot, monkeypatch, capsys, messages):
+    monkeypatch.setattr(app_module, "qt_platform", lambda *args: "xcb")  # a real display (the tests run offscreen)
     monkeypatch.setattr(app_module, "window_problem", lambda: None)
     assert app_module.startup_error("missing.png: no such file") == 2
     assert messages == [("critical", "missing.png: no such file")]
