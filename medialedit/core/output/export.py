@@ -222,21 +222,19 @@ def gif_frames(document: EditDocument, *, frames_per_rotation: int = 12, antiali
     MedialEditError
         When ``frames_per_rotation`` is below 1.
     """
-    from medialedit.core.output.render import Motion, document_motions, render_figure
+    from medialedit.core.output.motion import step_frame
+    from medialedit.core.output.render import render_figure
 
     if frames_per_rotation < 1:
         raise MedialEditError(f"frames per rotation must be at least 1, got {frames_per_rotation}")
     steps = document.steps
-    motions = document_motions(document)
     frames = [render_figure(document, document.initial_figure, [], antialias=antialias)]
-    for k, step in enumerate(steps):
-        for i in range(1, frames_per_rotation + 1):
-            if i == frames_per_rotation:
-                figure, last = step.figure, motions[k]
-            else:
-                angle = step.angle * i / frames_per_rotation
-                figure, last = step.cut.figure_at(angle), Motion.from_cut(step.cut, angle)
-            frames.append(render_figure(document, figure, motions[:k] + [last], antialias=antialias))
+    before: list = []
+    for step in steps:
+        for i in range(1, frames_per_rotation + 1):  # a bend's or a reach's joints turn together
+            figure, last = step_frame(step, i / frames_per_rotation)
+            frames.append(render_figure(document, figure, before + last, antialias=antialias))
+        before += last
     return frames
 
 

@@ -12,6 +12,8 @@ Coordinates: x = column, y = row, pixel centres at integers; angles in degrees, 
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -19,10 +21,12 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from medialedit.core.deform import Cut
+from medialedit.core.deform import BendCut, ChainPose, Cut
 from medialedit.core.shape import rotate_geometry, rotate_points, wrap_angle
 
 TWO_PI = 2.0 * math.pi
+#: Numbers for the chains of motions made (see :attr:`Motion.chain`).
+_CHAINS = itertools.count()
 #: Centres, radii (px) and angles (degrees) this close are the same when motions are composed.
 IDENTITY_TOLERANCE = 1e-9
 
@@ -41,10 +45,28 @@ class Motion:
     rest_arc: tuple[float, float]
     moving_arc: tuple[float, float]
     moving: BaseGeometry | None = None
+    #: What this motion changes in the picture, beyond its disk (None: ``moved`` and ``moving``); a chain's
+    #: inner rotations change nothing the chain's last one does not cover, and name only their disks (``()``).
+    region: tuple[BaseGeometry, ...] | None = None
+    #: The chain (a bend's or a reach's step) this motion is a joint of, or None; mapping back, a chain's joint
+    #: moves only the points that the joint further out (mapped just before it) moved.
+    chain: int | None = None
+
+    def changed_parts(self) -> list[BaseGeometry]:
+        """The polygons whose neighbourhood this motion changes (its disk aside): :attr:`region` or both places.
+
+        Returns
+        -------
+        list of BaseGeometry
+            ``region``, or ``moved`` and ``moving`` (when known).
+        """
+        if self.region is not None:
+            return list(self.region)
+        return [g for g in (self.moved, self.moving) if g is not None]
 
     @classmethod
-    def from_cut(cls, cut: Cut, angle_deg: float) -> Motion:
-        """The motion of turning ``cut``'s moving part by ``angle_deg``."""
+    def from_cut(cls, cut: Cut, angle_deg: float, *, region: tuple[BaseGeometry, ...] | None = None) -> Motion:
+        """The motion of turning ``cut``'s moving part by ``angle_deg`` (``region``: see :attr:`region`)."""
         a = wrap_angle(angle_deg)
         o = np.asarray(cut.centre, dtype=float)
         c1, c2 = np.asarray(cut.tangents, dtype=float)
@@ -56,7 +78,7 @@ class Motion:
         moving_arc = _arc(o, rc1, rc2, rb)
         shapely.prepare(moved)
         shapely.prepare(cut.rest)
-        return cls(cut.centre, float(cut.radius), a, moved, cut.rest, rest_arc, moving_arc, cut.moving)
+        return cls(cut.centre, float(cut.radius), a, moved, cut.rest, rest_arc, moving_arc, cut.moving, region)
 
     def bounds(self) -> tuple[float, float, float, float]:
         """The bounds of everything this motion changes: the part before and after, and the joint disk."""
@@ -117,20 +139,90 @@ def effective_motions(motions: list[Motion]) -> list[Motion]:
     return stack
 
 
+def cut_motions(cut: Cut | BendCut | ChainPose, angle_deg: float = 0.0) -> list[Motion]:
+    """The motions of turning a cut: one for a rotation's cut, one per joint for a bend's or a chain pose's.
+
+    A chain is mapped as its single rotations from the far end (``ChainCut.singles``), all with one
+    :attr:`Motion.chain` number; the last of them that turns names what the whole chain changes (the part beyond
+    the first joint, before and after), the others only their disks.
+
+    Parameters
+    ----------
+    cut : Cut, BendCut or ChainPose
+        What turns.
+    angle_deg : float, default 0.0
+        The angle of a :class:`Cut`, or a bend's total angle, in degrees; a chain pose has its own angles.
+
+    Returns
+    -------
+    list of Motion
+        The motions, in the order they are applied.
+    """
+    if isinstance(cut, Cut):
+        return [Motion.from_cut(cut, angle_deg)]
+    pose = cut.pose(angle_deg) if isinstance(cut, BendCut) else cut
+    chain = next(_CHAINS)
+    motions = [dataclasses.replace(Motion.from_cut(c, a, region=()), chain=chain) for c, a in pose.singles()]
+    turning = [i for i, m in enumerate(motions) if m.angle != 0.0]
+    if turning:
+        i = turning[-1]
+        motions[i] = dataclasses.replace(motions[i], region=(motions[-1].moved, pose.chain.moving))
+    return motions
+
+
+def step_frame(step, fraction: float) -> tuple[BaseGeometry, list[Motion]]:
+    """The figure and the motions of ``step`` done to ``fraction`` (0..1] of its angle (an animation's frame).
+
+    Parameters
+    ----------
+    step : Step
+        An applied step (a rotation, or a bend's or a reach's chain pose).
+    fraction : float
+        How much of the step's turn is done.
+
+    Returns
+    -------
+    figure : BaseGeometry
+        The figure at that point (the step's own figure at 1).
+    motions : list of Motion
+        The step's motions at that point.
+    """
+    cut = step.cut
+    if isinstance(cut, ChainPose):
+        angles = [a * fraction for a in cut.angles]
+        partial = cut.chain.pose(angles)
+        return (step.figure if fraction == 1.0 else cut.chain.figure_at(angles)), cut_motions(partial)
+    angle = step.angle * fraction
+    return (step.figure if fraction == 1.0 else cut.figure_at(angle)), cut_motions(cut, angle)
+
+
 def document_motions(document) -> list[Motion]:
-    """The motions of the document's applied steps (cached per step in ``document.render_cache``)."""
+    """The motions of the document's applied steps (cached per step in ``document.render_cache``).
+
+    Parameters
+    ----------
+    document : EditDocument
+        The document.
+
+    Returns
+    -------
+    list of Motion
+        In the order applied; a bend or a reach step gives one motion per joint (see :func:`cut_motions`).
+    """
     cache = document.render_cache.setdefault("motions", {})
     motions = []
     for step in document.steps:
         m = cache.get(id(step))
         if m is None or m[0] is not step:
-            m = (step, Motion.from_cut(step.cut, step.angle))
+            m = (step, cut_motions(step.cut, step.angle))
             cache[id(step)] = m
-        motions.append(m[1])
+        motions.extend(m[1])
     # keep only the applied steps: an entry holds its step (cut, figure, skeleton) alive, and undone steps that a
     # new rotation replaced would otherwise pile up for the document's whole life (found by the editor soak)
     document.render_cache["motions"] = {id(s): cache[id(s)] for s in document.steps}
     return motions
 
 
-__all__ = ["IDENTITY_TOLERANCE", "Motion", "cancels", "document_motions", "effective_motions"]
+__all__ = [
+    "IDENTITY_TOLERANCE", "Motion", "cancels", "cut_motions", "document_motions", "effective_motions", "step_frame",
+]

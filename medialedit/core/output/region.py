@@ -127,27 +127,51 @@ def _polygons(geom: BaseGeometry) -> list[BaseGeometry]:
 
 class _Canvas:
     """An (h, w) uint8 array and a Pillow image drawing straight into its memory (no copy out), or, where Pillow
-    would not share it, an image whose pixels are copied out at the end."""
+    would not share it, an image whose pixels are copied out at the end. With ``array`` (h, w) uint8, C-contiguous,
+    the drawing goes into that array (copied in and out if Pillow would not share it)."""
 
-    def __init__(self, w: int, h: int) -> None:
+    def __init__(self, w: int, h: int, array: np.ndarray | None = None) -> None:
         from PIL import Image, ImageDraw
 
-        self.array = np.zeros((h, w), dtype=np.uint8)
+        self.array = np.zeros((h, w), dtype=np.uint8) if array is None else array
         image = Image.frombuffer("L", (w, h), self.array, "raw", "L", 0, 1)
         image.readonly = 0  # draw into the array's memory (it is ours and writable)
-        image.putpixel((0, 0), 1)
-        self.shared = bool(self.array[0, 0] == 1)
-        image.putpixel((0, 0), 0)
+        first = int(self.array[0, 0])
+        image.putpixel((0, 0), 1 if first != 1 else 2)
+        self.shared = bool(self.array[0, 0] != first)
+        self.array[0, 0] = first
         if not self.shared:
-            image = Image.new("L", (w, h), 0)
+            image = Image.frombuffer("L", (w, h), self.array.tobytes(), "raw", "L", 0, 1).copy()
         self.image = image
         self.draw = ImageDraw.Draw(image)
 
     def mask(self) -> np.ndarray:
-        """The drawn pixels (nonzero) as (h, w) bool."""
+        """The drawn pixels (nonzero) as (h, w) bool (with ``array``: that array's memory, when shared)."""
         if self.shared:
             return self.array.view(bool)
-        return np.asarray(self.image, dtype=np.uint8).astype(bool)
+        self.array[...] = np.asarray(self.image, dtype=np.uint8) != 0
+        return self.array.view(bool)
+
+
+def nonzero(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, columns) of the True pixels of (h, w) ``mask``, as ``np.nonzero`` (row-major order), by one flat
+    scan: several times faster than ``np.nonzero`` on a large, sparse mask."""
+    m = np.asarray(mask, dtype=bool)
+    flat = np.flatnonzero(m)
+    return np.divmod(flat, max(1, m.shape[1]))
+
+
+def _draw(fill: _Canvas | None, edge: _Canvas | None, geom: BaseGeometry, box: Box, outline: int) -> None:
+    """Draw ``geom``'s fill (exteriors 1, holes 0, largest first) into ``fill`` and a line of width ``outline``
+    along every ring into ``edge`` (either may be None), in ``box``'s pixels."""
+    origin = np.array([box.x0, box.y0], dtype=float)
+    for part in _polygons(geom):
+        for k, ring in enumerate([part.exterior, *part.interiors]):
+            xy = (np.asarray(ring.coords) - origin).ravel().tolist()
+            if fill is not None:
+                fill.draw.polygon(xy, fill=1 if k == 0 else 0)
+            if edge is not None:
+                edge.draw.line(xy, fill=1, width=outline)
 
 
 def fill_polygons(geom: BaseGeometry | None, box: Box, *, outline: int = 0) -> np.ndarray | tuple:
@@ -162,13 +186,7 @@ def fill_polygons(geom: BaseGeometry | None, box: Box, *, outline: int = 0) -> n
         return (inside, inside.copy()) if outline else inside
     fill = _Canvas(w, h)
     edge = _Canvas(w, h) if outline else None
-    origin = np.array([box.x0, box.y0], dtype=float)
-    for part in _polygons(geom):
-        for k, ring in enumerate([part.exterior, *part.interiors]):
-            xy = (np.asarray(ring.coords) - origin).ravel().tolist()
-            fill.draw.polygon(xy, fill=1 if k == 0 else 0)
-            if edge is not None:
-                edge.draw.line(xy, fill=1, width=outline)
+    _draw(fill, edge, geom, box, outline)
     if edge is not None:
         return fill.mask(), edge.mask()
     return fill.mask()
@@ -180,14 +198,23 @@ def figure_raster(figure: BaseGeometry, shape: tuple[int, int], box: Box | None 
     Pillow's scanline fill classifies the pixels; those within 2 px of the outline, where a fill rule may
     differ from the exact predicate, are tested exactly with shapely.
     """
+    return figure_raster_band(figure, shape, box)[0]
+
+
+def figure_raster_band(
+    figure: BaseGeometry, shape: tuple[int, int], box: Box | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`figure_raster` and the flat indices (row-major, in the window) of the pixels near the outline that
+    were tested exactly: every pixel whose centre lies on the outline is among them."""
     h, w = shape
     window = Box(0, 0, w, h) if box is None else box
     inside, band = fill_polygons(figure, window, outline=5)
-    rows, cols = np.nonzero(band)
-    if rows.size:
+    flat = np.flatnonzero(band)
+    if flat.size:
+        rows, cols = np.divmod(flat, window.width)
         shapely.prepare(figure)
         inside[rows, cols] = shapely.intersects_xy(figure, cols + float(window.x0), rows + float(window.y0))
-    return inside
+    return inside, flat
 
 
 def changed_region(parts: list[tuple[list[BaseGeometry], tuple[float, float], float]], box: Box) -> np.ndarray:
@@ -199,36 +226,77 @@ def changed_region(parts: list[tuple[list[BaseGeometry], tuple[float, float], fl
     the wider buffer, away from its outline, is in the region; near that outline, a centre strictly inside the
     narrower buffer is in, one outside the wider is out, and the few in between are tested with shapely's
     exact distance. The disk is tested analytically (distance from its centre at most radius + :data:`GROW`).
+    An outline pixel is tested only against the polygons whose outline it is near, and only when no other
+    polygon or disk holds it already.
     """
     region = np.zeros((box.height, box.width), dtype=bool)
     if box.empty:
         return region
-    for geoms, centre, radius in parts:
-        for geom in geoms:
-            if geom is not None and not geom.is_empty:
-                _offset_into(region, box, polygonal_part(geom))
-        _disk_into(region, box, centre, radius + GROW)
+    geoms = [polygonal_part(g) for polys, _, _ in parts for g in polys if g is not None and not g.is_empty]
+    disks = [(centre, radius + GROW) for _, centre, radius in parts]
+    _offsets_into(region, box, [g for g in geoms if not g.is_empty], disks)  # the disks are set after
+    for centre, radius in disks:
+        _disk_into(region, box, centre, radius)
     return region
 
 
-def _offset_into(region: np.ndarray, box: Box, geom: BaseGeometry) -> None:
-    """Set the pixels of ``region`` (of ``box``) whose centres lie within :data:`GROW` px of ``geom``."""
-    narrow = geom.buffer(GROW, quad_segs=16)
-    wide = geom.buffer(GROW + 0.01, quad_segs=16)  # chords at >= 2.0076 px: around the exact offset
-    inside, band = fill_polygons(wide, box, outline=5)
-    region |= inside & ~band
-    rows, cols = np.nonzero(band)
-    if not rows.size:
+def _offsets_into(region: np.ndarray, box: Box, geoms: list[BaseGeometry], disks: list) -> None:
+    """Set the pixels of ``region`` (of ``box``) whose centres lie within :data:`GROW` px of some of ``geoms``.
+
+    Each polygon's fill and outline band are drawn in canvases of their own, over its own bounds only; an
+    outline pixel is tested exactly only against the polygons whose band holds it (elsewhere their fill is
+    exact), and not at all when some other polygon's fill or one of ``disks`` ((centre, radius): set
+    afterwards) already holds it.
+    """
+    pieces = []
+    for geom in geoms:
+        wide = geom.buffer(GROW + 0.01, quad_segs=16)  # chords at >= 2.0076 px: around the exact offset
+        if wide.is_empty:
+            continue
+        minx, miny, maxx, maxy = wide.bounds  # (not Box.around: a box may start below 0)
+        sub = Box(math.floor(minx) - 3, math.floor(miny) - 3, math.ceil(maxx) + 4, math.ceil(maxy) + 4)
+        sub = sub.intersection(box)
+        if sub.empty:
+            continue
+        fill, band = _Canvas(sub.width, sub.height), _Canvas(sub.width, sub.height)
+        _draw(fill, band, wide, sub, 5)
+        win = (slice(sub.y0 - box.y0, sub.y1 - box.y0), slice(sub.x0 - box.x0, sub.x1 - box.x0))
+        np.bitwise_or(region[win], fill.mask(), out=region[win])
+        r, c = nonzero(band.mask())
+        pieces.append((geom, wide, sub, fill.mask(), (r + win[0].start) * box.width + c + win[1].start))
+    if not pieces:
         return
+    flat = np.sort(np.concatenate([p[4] for p in pieces]))
+    flat = flat[np.concatenate([[True], flat[1:] != flat[:-1]])]  # the union (np.unique hashes: slower)
+    rows, cols = np.divmod(flat, box.width)
     x, y = cols + float(box.x0), rows + float(box.y0)
+    inside = np.zeros(len(flat), dtype=bool)
+    for (cx, cy), radius in disks:
+        inside |= (x - cx) ** 2 + (y - cy) ** 2 <= radius * radius
+    held = [np.isin(flat, p[4], assume_unique=True) for p in pieces]
+    for (_, _, sub, fill, _), in_band in zip(pieces, held, strict=True):
+        r, c = rows + (box.y0 - sub.y0), cols + (box.x0 - sub.x0)
+        k = np.flatnonzero(~in_band & ~inside & (r >= 0) & (r < sub.height) & (c >= 0) & (c < sub.width))
+        inside[k] = fill[r[k], c[k]]  # away from its own outline, a polygon's fill is exact
+    for (geom, wide, _, _, _), in_band in zip(pieces, held, strict=True):
+        k = np.flatnonzero(in_band & ~inside)
+        if k.size:
+            inside[k] = _within(geom, geom.buffer(GROW, quad_segs=16), wide, x[k], y[k])
+    region[rows, cols] = inside
+
+
+def _within(geom: BaseGeometry, narrow: BaseGeometry, wide: BaseGeometry, x: np.ndarray, y: np.ndarray):
+    """Whether the points (x, y) lie within :data:`GROW` px of ``geom``: strictly inside ``narrow`` is in,
+    outside ``wide`` is out, and the few in between are measured exactly."""
     shapely.prepare(narrow)
     shapely.prepare(wide)
     sure = shapely.contains_xy(narrow, x, y)
-    maybe = np.flatnonzero(~sure & shapely.intersects_xy(wide, x, y))
+    maybe = np.flatnonzero(~sure)
+    maybe = maybe[shapely.intersects_xy(wide, x[maybe], y[maybe])]
     if maybe.size:
         shapely.prepare(geom)
         sure[maybe] = shapely.dwithin(geom, shapely.points(x[maybe], y[maybe]), GROW)
-    region[rows[sure], cols[sure]] = True
+    return sure
 
 
 def _disk_into(region: np.ndarray, box: Box, centre: tuple[float, float], radius: float) -> None:
@@ -255,7 +323,7 @@ def coverage(
     cov = inside.astype(float)
     band = ndimage.binary_dilation(inside, iterations=1) & ~ndimage.binary_erosion(inside, iterations=1)
     band |= ndimage.binary_dilation(band)  # pixels just outside the figure test but touched by the outline
-    rows, cols = np.nonzero(band)
+    rows, cols = nonzero(band)
     if rows.size:
         n = SUPERSAMPLE
         off = (np.arange(n) + 0.5) / n - 0.5
@@ -267,4 +335,15 @@ def coverage(
     return cov
 
 
-__all__ = ["GROW", "Box", "changed_region", "coverage", "disk_structure", "figure_raster", "fill_polygons", "grow"]
+__all__ = [
+    "GROW",
+    "Box",
+    "changed_region",
+    "coverage",
+    "disk_structure",
+    "figure_raster",
+    "figure_raster_band",
+    "fill_polygons",
+    "grow",
+    "nonzero",
+]

@@ -104,15 +104,31 @@ def estimate_matte(
         return out
     if background is None:
         background = np.median(source.border_values(), axis=0)
-    d = background_distance(source.values_window(y0, y1, x0, x1), background)
-    if not source.is_colour and np.median(d[m]) < 0:
+    # the distances are needed in the band and where the levels are measured: only there are they computed
+    far_out = ~erode_cross(~outer, 2) & ~outer
+    deep = inner & ~erode_cross(inner, 2)
+    far_out = far_out if far_out.any() else ~m
+    deep = deep if deep.any() else m
+    need = band | far_out | deep
+    d = background_distance(_values_at(source, window, need), background).ravel()
+    if not source.is_colour and np.median(background_distance(_values_at(source, window, m), background)) < 0:
         d = -d  # a dark object on a light background: the object's side is positive
-    lo, hi = _levels(d, m, inner, outer)
+    lo, hi = float(np.median(d[far_out[need]])), float(np.median(d[deep[need]]))
     if not hi > lo + 1e-6:
         return out
-    ramp = np.clip((d[band] - lo) / (hi - lo), 0.0, 1.0)
-    out[band] = ramp
+    out[band] = np.clip((d[band[need]] - lo) / (hi - lo), 0.0, 1.0)
     return out
+
+
+def _values_at(source, window: Window, select: np.ndarray) -> np.ndarray:
+    """The values (K,) or (K, 1, 3) float32 in [0, 1] of the pixels of ``window`` that ``select`` (h, w) holds,
+    row by row, as :meth:`~medialedit.core.raster.source.SourceImage.values_window` gives them."""
+    y0, y1, x0, x1 = window
+    if source.eight_bit:
+        values = source.levels[y0:y1, x0:x1][select].astype(np.float32) / np.float32(255.0)
+    else:
+        values = np.asarray(source.values[y0:y1, x0:x1][select], dtype=np.float32)
+    return values[:, None, :] if values.ndim == 2 else values
 
 
 def erode_cross(mask: np.ndarray, iterations: int = 1, *, outside: bool = True) -> np.ndarray:
@@ -129,15 +145,6 @@ def erode_cross(mask: np.ndarray, iterations: int = 1, *, outside: bool = True) 
             out[0] = out[-1] = False
             out[:, 0] = out[:, -1] = False
     return out
-
-
-def _levels(d: np.ndarray, m: np.ndarray, inner: np.ndarray, outer: np.ndarray) -> tuple[float, float]:
-    """(background level, object level): the median distance just outside the band and just inside it."""
-    far_out = ~erode_cross(~outer, 2) & ~outer
-    deep = inner & ~erode_cross(inner, 2)
-    lo = float(np.median(d[far_out])) if far_out.any() else float(np.median(d[~m]))
-    hi = float(np.median(d[deep])) if deep.any() else float(np.median(d[m]))
-    return lo, hi
 
 
 __all__ = [

@@ -86,7 +86,9 @@ def native_pixels(source) -> NativePixels:
         return NativePixels(np.ascontiguousarray(source.rgba[..., [0, 3]]), mode)
     if mode == "RGBA":
         return NativePixels(source.rgba, mode)
-    return NativePixels(pixels if pixels.ndim == 3 and pixels.shape[2] == 3 else pixels[..., :3], mode)
+    if pixels.ndim == 3 and pixels.shape[2] == 3:
+        return NativePixels(pixels, mode)
+    return NativePixels(np.ascontiguousarray(pixels[..., :3]), mode)  # once: every copy of a strided view is slow
 
 
 def to_rgba(array: np.ndarray, mode: str) -> np.ndarray:

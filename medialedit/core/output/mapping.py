@@ -1,0 +1,260 @@
+"""Where each pixel of the edited picture comes from: the rotations mapped back, last first.
+
+A pixel in a rotation's turned part (or within :data:`~medialedit.core.output.region.GROW` px outside it, its
+soft edge) turns back by the whole angle; in the joint disk by a fraction of it (:func:`disk_fraction`), so the
+texture bends through the joint instead of tearing; elsewhere it stays. :func:`map_region` maps the changed
+region of a box: for one rotation on whole rasters of the box (the pieces tell the turned pixels apart, and only
+those get a source point), for several through :func:`map_back_grid` point by point.
+
+Coordinates: x = column, y = row, pixel centres at integers; angles in degrees, counter-clockwise on screen.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from medialedit.core.output.motion import Motion
+from medialedit.core.output.region import GROW, Box, fill_polygons, grow
+
+TWO_PI = 2.0 * math.pi
+#: The law of the disk: the fraction of the turn (0..1) at angles, given the rest's and the moving part's arcs.
+Fraction = Callable[[np.ndarray, tuple[float, float], tuple[float, float]], np.ndarray]
+
+
+def disk_fraction(theta: np.ndarray, rest_arc: tuple[float, float], moving_arc: tuple[float, float]) -> np.ndarray:
+    """The fraction of the rotation (0..1) for disk points at angles ``theta`` (radians, atan2 in (x, y)).
+
+    1 on the moving arc (it wins where the arcs overlap: the turned part lies on top), 0 on the rest arc,
+    and in each gap between the arcs linear in the angle from the value of the arc before it to the value of
+    the arc after it.
+
+    Parameters
+    ----------
+    theta : ndarray
+        The angles, in radians.
+    rest_arc, moving_arc : (float, float)
+        The arcs (start, width) in radians bordering the rest and the turned part.
+
+    Returns
+    -------
+    ndarray
+        The fractions, shaped like ``theta``.
+    """
+    theta = np.asarray(theta, dtype=float) % TWO_PI
+    r0, rw = rest_arc
+    m0, mw = moving_arc
+    r0, m0, r1, m1 = r0 % TWO_PI, m0 % TWO_PI, (r0 + rw) % TWO_PI, (m0 + mw) % TWO_PI
+    in_m = _turns(theta - m0) <= mw
+    in_r = _turns(theta - r0) <= rw
+    # gap: back to the end of the previous arc, forward to the start of the next
+    back_r, back_m = _turns(theta - r1), _turns(theta - m1)
+    fwd_r, fwd_m = _turns(r0 - theta), _turns(m0 - theta)
+    v0 = np.where(back_m < back_r, 1.0, 0.0)
+    db = np.minimum(back_r, back_m)
+    v1 = np.where(fwd_m < fwd_r, 1.0, 0.0)
+    df = np.minimum(fwd_r, fwd_m)
+    total = db + df
+    gap = v0 + (v1 - v0) * np.divide(db, total, out=np.zeros_like(db), where=total > 0)
+    return np.where(in_m, 1.0, np.where(in_r, 0.0, gap))
+
+
+def _turns(a: np.ndarray) -> np.ndarray:
+    """Angles ``a`` in (-2 pi, 2 pi) brought into [0, 2 pi), as ``a % (2 pi)`` but without the slow remainder."""
+    return np.where(a < 0.0, a + TWO_PI, a)
+
+
+@dataclass(frozen=True)
+class Grids:
+    """One motion's pieces rasterized in a box (its after-coordinates): the turned part, its soft edge outside
+    the figure, and the rest."""
+
+    moved: np.ndarray
+    edge: np.ndarray
+    rest: np.ndarray
+    box: Box
+
+    @classmethod
+    def of(cls, m: Motion, box: Box) -> Grids:
+        moved = np.asarray(fill_polygons(m.moved, box))
+        rest = np.asarray(fill_polygons(m.rest, box))
+        return cls(moved, grow(moved, GROW) & ~moved & ~rest, rest, box)
+
+    def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(moved, edge, rest) of points (M, 2), looked up at their nearest pixels (False outside the box)."""
+        box = self.box
+        ix = np.rint(pts[:, 0]).astype(np.intp) - box.x0
+        iy = np.rint(pts[:, 1]).astype(np.intp) - box.y0
+        valid = (ix >= 0) & (ix < box.width) & (iy >= 0) & (iy < box.height)
+        ix, iy = np.clip(ix, 0, box.width - 1), np.clip(iy, 0, box.height - 1)
+        return valid & self.moved[iy, ix], valid & self.edge[iy, ix], valid & self.rest[iy, ix]
+
+
+@dataclass(frozen=True)
+class ExactPieces:
+    """One motion's pieces tested exactly at points (for a few points in a large box: no rasters)."""
+
+    motion: Motion
+
+    def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(moved, edge, rest) of points (M, 2): in the closed turned part, within :data:`GROW` px outside it
+        and not in the rest, in the closed rest."""
+        m = self.motion
+        x, y = pts[:, 0], pts[:, 1]
+        moved = shapely.intersects_xy(m.moved, x, y)
+        rest = shapely.intersects_xy(m.rest, x, y)
+        edge = np.zeros(len(pts), dtype=bool)
+        k = np.flatnonzero(~moved & ~rest)
+        if k.size:
+            edge[k] = shapely.dwithin(m.moved, shapely.points(x[k], y[k]), GROW)
+        return moved, edge, rest
+
+
+def map_back_grid(
+    pts: np.ndarray, motions: list[Motion], grids: list, *, source_points: bool = True, fraction: Fraction | None = None
+):
+    """Map points (M, 2) of the picture back to the source through ``motions`` (pieces looked up in ``grids``,
+    one :class:`Grids` or :class:`ExactPieces` a motion): (source points (M, 2), touched (M,) bool: some rotation
+    moved it). Without ``source_points`` only ``touched`` is exact (the first motion's turn is not done).
+    ``fraction``: the disk's law (default :func:`disk_fraction`)."""
+    fraction = disk_fraction if fraction is None else fraction
+    pts = np.array(pts, dtype=float, copy=True)
+    touched = np.zeros(len(pts), dtype=bool)
+    gates: dict[int, np.ndarray] = {}  # per chain (a bend, a reach), what its joint further out moved
+    for k, m, g in zip(range(len(motions) - 1, -1, -1), reversed(motions), reversed(grids), strict=True):
+        ox, oy = m.centre
+        rx, ry = pts[:, 0] - ox, pts[:, 1] - oy
+        d2 = rx * rx + ry * ry
+        in_disk = d2 <= m.radius * m.radius
+        g_moved, g_edge, g_rest = g.at(pts)
+        moved = g_moved & ~in_disk
+        edge = g_edge & ~in_disk & ~moved
+        band = (d2 <= (m.radius + GROW) ** 2) & ~in_disk & ~moved & ~edge & ~g_rest
+        frac = in_disk | band
+        moving = moved | edge | frac
+        if m.chain is not None:  # a chain's inner joint moves only points its joint further out moved
+            gate = gates.get(m.chain)
+            if gate is not None:
+                moved, edge, frac = moved & gate, edge & gate, frac & gate
+                moving = moved | edge | frac
+            gates[m.chain] = moving
+        touched |= moving
+        if not moving.any() or (k == 0 and not source_points):
+            continue
+        phi = math.radians(m.angle)  # the inverse of a screen-CCW turn by phi is a turn by +phi in atan2 terms
+        t = np.where(moved | edge, phi, 0.0)
+        d = np.flatnonzero(frac)
+        if d.size:
+            t[d] = phi * fraction(np.arctan2(ry[d], rx[d]), m.rest_arc, m.moving_arc)
+        c, s = np.cos(t[moving]), np.sin(t[moving])
+        x, y = rx[moving], ry[moving]
+        pts[moving, 0] = ox + c * x - s * y
+        pts[moving, 1] = oy + s * x + c * y
+    return pts, touched
+
+
+def map_back(points: np.ndarray, motions: list[Motion]) -> tuple[np.ndarray, np.ndarray]:
+    """Map points of the edited picture back to the source through the rotations, last first.
+
+    Parameters
+    ----------
+    points : ndarray (M, 2)
+        Points (x, y) of the edited picture.
+    motions : list of Motion
+        The rotations, in the order they were applied.
+
+    Returns
+    -------
+    source : ndarray (M, 2)
+        Where each point came from in the source.
+    untouched : ndarray (M,) bool
+        True where every rotation left the point where it was.
+    """
+    pts = np.asarray(points, dtype=float)
+    eff = [m for m in motions if m.angle != 0.0]
+    if not len(pts) or not eff:
+        return pts.copy(), np.ones(len(pts), dtype=bool)
+    lo, hi = np.floor(pts.min(axis=0)) - GROW - 2, np.ceil(pts.max(axis=0)) + GROW + 2
+    box = Box(int(lo[0]), int(lo[1]), int(hi[0]) + 1, int(hi[1]) + 1)
+    src, touched = map_back_grid(pts, eff, [Grids.of(m, box) for m in eff])
+    return src, ~touched
+
+
+def map_region(
+    motions: list[Motion], box: Box, region: np.ndarray, fraction: Fraction | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pixels of ``region`` (of ``box``) that some rotation moved, and where they come from.
+
+    Parameters
+    ----------
+    motions : list of Motion
+        The rotations that do not cancel out, in the order they were applied.
+    box : Box
+        The window.
+    region : ndarray (h, w) bool
+        The changed region in the window.
+    fraction : callable, optional
+        The disk's law (default :func:`disk_fraction`).
+
+    Returns
+    -------
+    index : ndarray (N,) of int
+        The moved pixels, as flat (row-major) indices into the window.
+    source : ndarray (N, 2)
+        Their source points (x, y, image coordinates).
+    rest : ndarray (h, w) bool
+        The last rotation's rest, rasterized in the window.
+    """
+    grids = [Grids.of(m, box) for m in motions]
+    if len(motions) == 1:
+        index, source = _map_one(motions[0], grids[0], box, region, fraction or disk_fraction)
+        return index, source, grids[0].rest
+    flat = np.flatnonzero(region)
+    rows, cols = np.divmod(flat, box.width)
+    pts = np.column_stack([cols + box.x0, rows + box.y0]).astype(float)
+    source, touched = map_back_grid(pts, motions, grids, fraction=fraction)
+    return flat[touched], source[touched], grids[-1].rest
+
+
+def _map_one(m: Motion, g: Grids, box: Box, region: np.ndarray, fraction: Fraction) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`map_region` of one rotation on whole rasters: the turned part and its soft edge outside the disk
+    turn back rigidly, the disk (and the ring of :data:`GROW` px around it beyond the pieces) by a fraction;
+    the same pieces and arithmetic as :func:`map_back_grid`, without looking every region pixel up."""
+    rigid = (g.moved | g.edge) & region
+    ox, oy = m.centre
+    r = m.radius
+    sub = Box(math.floor(ox - r - GROW), math.floor(oy - r - GROW), math.ceil(ox + r + GROW) + 1,
+              math.ceil(oy + r + GROW) + 1).intersection(box)
+    frac_index = np.empty(0, dtype=np.intp)
+    if not sub.empty:
+        win = (slice(sub.y0 - box.y0, sub.y1 - box.y0), slice(sub.x0 - box.x0, sub.x1 - box.x0))
+        yy, xx = np.ogrid[sub.y0 : sub.y1, sub.x0 : sub.x1]
+        rx, ry = xx - ox, yy - oy
+        d2 = rx * rx + ry * ry
+        in_disk = d2 <= r * r
+        moved = g.moved[win] & ~in_disk
+        edge = g.edge[win] & ~in_disk & ~moved
+        band = (d2 <= (r + GROW) ** 2) & ~in_disk & ~moved & ~edge & ~g.rest[win]
+        rigid[win] &= ~in_disk
+        fr, fc = np.nonzero((in_disk | band) & region[win])
+        frac_index = (fr + (sub.y0 - box.y0)) * box.width + (fc + (sub.x0 - box.x0))
+    index = np.concatenate([np.flatnonzero(rigid), frac_index])
+    rows, cols = np.divmod(index, box.width)
+    x, y = (cols + box.x0) - ox, (rows + box.y0) - oy
+    phi = math.radians(m.angle)  # the inverse of a screen-CCW turn by phi is a turn by +phi in atan2 terms
+    n = len(index) - len(frac_index)
+    c, s = np.full(len(index), math.cos(phi)), np.full(len(index), math.sin(phi))
+    if len(frac_index):
+        t = phi * fraction(np.arctan2(y[n:], x[n:]), m.rest_arc, m.moving_arc)
+        c[n:], s[n:] = np.cos(t), np.sin(t)
+    out = np.empty((len(index), 2))
+    out[:, 0] = ox + c * x - s * y
+    out[:, 1] = oy + s * x + c * y
+    return index, out
+
+
+__all__ = ["ExactPieces", "Fraction", "Grids", "disk_fraction", "map_back", "map_back_grid", "map_region"]
