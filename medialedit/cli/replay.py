@@ -1,8 +1,8 @@
 """``medialedit replay SESSION.json -o OUT.png [--svg OUT] [--json OUT] [--gif OUT]``: replay a saved session.
 
 The session (written by ``medialedit deform --session`` or the editor) names its source image (checked by its
-SHA-256) or holds a drawn polygon, its mask options and its rotations; they are replayed in order and the result
-is written as ``deform`` writes it. Session files are read up to
+SHA-256) or holds a drawn polygon, its mask options and its operations (rotations, bends, reaches); they are
+replayed in order and the result is written as ``deform`` writes it. Session files are read up to
 :data:`~medialedit.core.edit.session.MAX_SESSION_BYTES` (64 MiB). No output may be the session or its image.
 """
 

@@ -1,10 +1,9 @@
 """The edit document: a figure (from an image or drawn by hand), its skeleton, and the rotations applied.
 
-Every state's figure is kept, so undo and redo restore exactly the earlier figure objects, with no drift; the
-skeletons of the last few states are kept too, the others are built again from their figure on demand (the same
-arrays: see :mod:`medialedit.core.edit.history`), so a long session stays small. Sessions are JSON files holding
-what is needed to replay the edits: the source image's path and SHA-256 checksum (or the hand-drawn polygon),
-the mask options and the operations (read and checked in :mod:`medialedit.core.edit.session`).
+Every state's figure is kept, so undo and redo restore exactly the earlier figures; skeletons not among the last
+few used are built again on demand, the same arrays (:mod:`medialedit.core.edit.history`). Sessions are JSON
+files holding what is needed to replay the edits: the source image's path and SHA-256 checksum (or the drawn
+polygon), the mask options and the operations (:mod:`medialedit.core.edit.session`).
 
 Coordinates are image coordinates (x = column, y = row, pixel centres at integers); angles in degrees,
 positive = counter-clockwise as seen on screen.
@@ -23,6 +22,7 @@ from shapely.errors import GEOSException
 from medialedit.core.deform import Cut, check_angle, cut_fragment, resolve_joint
 from medialedit.core.edit import session as _session
 from medialedit.core.edit.history import Rotation, SkeletonCell, SkeletonKeeper, Step, undoing_step
+from medialedit.core.edit.operations import Bend, Reach
 from medialedit.core.edit.session import CANVAS_MARGIN, MIN_CANVAS, SESSION_FORMAT, SESSION_VERSION, drawn_canvas
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial import Skeleton, build_skeleton
@@ -81,8 +81,7 @@ class EditDocument:
         self.dropped_pixels = int(dropped_pixels)
         self.filled_pixels = int(filled_pixels)
         self._initial = SkeletonCell(figure, skeleton, strong=True)
-        # the skeletons used last, kept alive (the steps hold theirs weakly: see medialedit.core.edit.history)
-        self._keeper = SkeletonKeeper()
+        self._keeper = SkeletonKeeper()  # shared with the snapshots; the steps hold their skeletons weakly
         self._steps: list[Step] = []
         self._applied = 0
         # the last cut made, for the skeleton it was made on (a drag's release applies the same cut)
@@ -186,16 +185,13 @@ class EditDocument:
     @property
     def figure(self) -> Figure:
         """The current figure (after the applied rotations)."""
-        return self._cell().figure
+        return (self._steps[self._applied - 1].cell if self._applied else self._initial).figure
 
     @property
     def skeleton(self) -> Skeleton:
         """The full skeleton of the current figure (built again when it is not among the last few used)."""
-        return self._keeper.hold(self._cell().skeleton())
-
-    def _cell(self) -> SkeletonCell:
-        """The current figure with its skeleton on demand."""
-        return self._steps[self._applied - 1].cell if self._applied else self._initial
+        cell = self._steps[self._applied - 1].cell if self._applied else self._initial
+        return self._keeper.hold(cell.skeleton())
 
     @property
     def initial_figure(self) -> Figure:
@@ -203,7 +199,7 @@ class EditDocument:
         return self._initial.figure
 
     @property
-    def operations(self) -> tuple[Rotation, ...]:
+    def operations(self) -> tuple[Rotation | Bend | Reach, ...]:
         """The applied rotations in order (what a session stores)."""
         return tuple(s.rotation for s in self._steps[: self._applied])
 
@@ -261,7 +257,7 @@ class EditDocument:
         self._preview = (skeleton, key, cut)
         return cut
 
-    def apply(self, rotation: Rotation) -> bool:
+    def apply(self, rotation: Rotation | Bend | Reach) -> bool:
         """Snap the joint, choose the side, rotate, rebuild the skeleton, and record the step.
 
         This is what "apply" means everywhere in medialedit (see the glossary in docs/architecture.md). Any
@@ -272,8 +268,8 @@ class EditDocument:
 
         Parameters
         ----------
-        rotation : Rotation
-            The rotation.
+        rotation : Rotation, Bend or Reach
+            The operation (a bend or a reach is one step too: see :mod:`medialedit.core.edit.operations`).
 
         Returns
         -------
@@ -286,8 +282,10 @@ class EditDocument:
             When the click is far from the skeleton or the rotation is refused; the document then stays
             exactly as it was.
         """
+        if isinstance(rotation, Bend | Reach):  # one chained operation, one step (core/edit/operations.py)
+            return self._push(rotation.make_step(self))
         if not isinstance(rotation, Rotation):
-            raise DeformationError("apply() needs a Rotation")
+            raise DeformationError("apply() needs a Rotation, a Bend or a Reach")
         angle = wrap_angle(check_angle(rotation.angle))
         if angle == 0.0:
             return False
@@ -298,10 +296,14 @@ class EditDocument:
                 figure = cut.result(angle)
                 skeleton = build_skeleton(figure)
             except GEOSException as err:
-                raise DeformationError(
-                    f"the rotation at ({rotation.x:.1f}, {rotation.y:.1f}) failed: {err}"
-                ) from None
+                raise DeformationError(f"the rotation at ({rotation.x:.1f}, {rotation.y:.1f}) failed: {err}") from None
             step = Step(rotation, cut, angle, figure, self._keeper.hold(skeleton))
+        return self._push(step)
+
+    def _push(self, step: Step | None) -> bool:
+        """Record ``step`` after the applied ones, dropping the redo history; False (nothing done) for None."""
+        if step is None:
+            return False
         del self._steps[self._applied :]
         self._steps.append(step)
         self._applied += 1
@@ -320,9 +322,9 @@ class EditDocument:
     def snapshot(self) -> EditDocument:
         """A copy to change while this document is read elsewhere (e.g. rendered on another thread).
 
-        The copy shares everything immutable (source, mask, figures, skeletons, the steps) and has its own
-        history list and render caches, so :meth:`apply`, :meth:`undo` and :meth:`redo` on it leave this
-        document as it is. It is cheap: no geometry is copied.
+        The copy shares everything immutable (source, mask, figures, skeletons, steps, the few skeletons held
+        alive) and has its own history list and render caches, so :meth:`apply`, :meth:`undo` and :meth:`redo`
+        on it leave this document as it is. It is cheap: no geometry is copied.
 
         Returns
         -------
@@ -332,7 +334,6 @@ class EditDocument:
         twin = object.__new__(type(self))
         twin.__dict__.update(self.__dict__)
         twin._steps = list(self._steps)
-        twin._keeper = self._keeper.copy()
         # a list of the items first: another thread may add to the cache meanwhile (copying is then still whole)
         items = list(self.render_cache.items())
         twin.render_cache = {k: dict(v) if isinstance(v, dict) else v for k, v in items}

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from medialedit.core.edit.history import Rotation
+from medialedit.core.edit.operations import operation_from_dict
 from medialedit.core.errors import DeformationError, MedialEditError, SessionError, shorten
 from medialedit.core.files import check_regular_file, write_text_atomic
 
@@ -377,8 +378,9 @@ def session_rotations(ops: Any, path: Path) -> list[Rotation]:
 
     Returns
     -------
-    list of Rotation
-        The rotations in order.
+    list of Rotation, Bend or Reach
+        The operations in order (an entry with a ``"kind"`` is read by
+        :func:`~medialedit.core.edit.operations.operation_from_dict`).
 
     Raises
     ------
@@ -387,8 +389,14 @@ def session_rotations(ops: Any, path: Path) -> list[Rotation]:
     """
     if not isinstance(ops, list):
         raise SessionError(f"session {path} has no list of operations")
-    rotations = []
+    rotations: list[Any] = []
     for i, op in enumerate(ops):
+        if isinstance(op, dict) and "kind" in op:  # a bend or a reach (an entry without a kind is a rotation)
+            try:
+                rotations.append(operation_from_dict(op))
+            except MedialEditError as err:
+                raise SessionError(f"session {path}: operation {i + 1}: {err}") from None
+            continue
         if not isinstance(op, dict) or not {"x", "y", "tx", "ty", "angle"} <= set(op) <= {
             "x", "y", "tx", "ty", "angle", "snap"
         }:
