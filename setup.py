@@ -15,7 +15,8 @@ import sys
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
-SOURCES = ["voronoi.cpp", "funnel.cpp", "chains.cpp", "pairs.cpp", "module.cpp"]
+SOURCES = ["voronoi.cpp", "kept.cpp", "funnel.cpp", "chains.cpp", "sampling.cpp", "pairs.cpp", "module.cpp"]
+HEADERS = ["native.hpp", "diagram.hpp"]
 SOURCE_DIR = os.path.join("medialedit", "_native", "src")
 
 
@@ -63,9 +64,10 @@ def _extensions() -> list[Extension]:
         Extension(
             "medialedit._native._core",
             sources=[os.path.join(SOURCE_DIR, name) for name in SOURCES],
+            depends=[os.path.join(SOURCE_DIR, name) for name in HEADERS],
             include_dirs=[pybind11.get_include(), str(boost_headers.get_include())],
             language="c++",
-            extra_compile_args=["-std=c++17", "-O2", "-g0", "-fvisibility=hidden"],
+            extra_compile_args=["-std=c++17", "-O2", "-g0", "-fvisibility=hidden", "-ffp-contract=off"],
             extra_link_args=["-s"],
         )
     ]

@@ -7,6 +7,22 @@ BOOST_VERSION: str
 def voronoi(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[str, float]]:
     """(vertices, edges, flags, cells, timing) of the segment Voronoi diagram of a[i] -> b[i]."""
 
+def kept_diagram(
+    a: np.ndarray, b: np.ndarray, next: np.ndarray, tol: float
+) -> tuple:
+    """(True, vertices, pieces, piece_sites, curved, bare_counts, timing), or (False, (vertices, edges, flags,
+    cells), bare_counts, timing) when the pure checks must decide: the kept, checked part of the diagram."""
+
+def locate(a: np.ndarray, b: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(k,) int8: 1 inside the figure bounded by the segments a[i] -> b[i], 0 outside, -1 unsure."""
+
+def skeleton_graph(
+    vertices: np.ndarray, pieces: np.ndarray, piece_sites: np.ndarray, curved: np.ndarray, a: np.ndarray,
+    b: np.ndarray, scale: float, sample_tol: float,
+) -> tuple[np.ndarray, ...]:
+    """(nodes, node_radius, node_degree, edge_nodes, edge_offsets, points, piece_edge, piece_offsets, piece_sites,
+    piece_curved): the skeleton's arrays (pixels) from the kept diagram (scaled)."""
+
 def corridors(padded: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(black ends, white ends, (K, 4) table) of the portals of every corridor of a padded 0/1 mask."""
 

@@ -54,6 +54,43 @@ py::array_t<T> to_numpy(const std::vector<T>& v, py::ssize_t cols = 0) {
 
 }  // namespace
 
+ChainResult chain_pieces(std::int64_t n_vertices, const std::vector<std::int64_t>& a,
+                         const std::vector<std::int64_t>& b) {
+    const auto Q = static_cast<std::int64_t>(a.size());
+    Walker w{a.data(), b.data()};
+    // incidence: at each vertex the pieces starting there, then those ending there, each in piece order
+    std::vector<std::int64_t> deg(n_vertices + 1, 0);
+    for (std::int64_t q = 0; q < Q; ++q) {
+        ++deg[a[q]];
+        ++deg[b[q]];
+    }
+    w.start.assign(n_vertices + 1, 0);
+    for (std::int64_t v = 0; v < n_vertices; ++v) w.start[v + 1] = w.start[v] + deg[v];
+    w.items.resize(2 * Q);
+    std::vector<std::int64_t> fill(w.start.begin(), w.start.end() - 1);
+    for (std::int64_t q = 0; q < Q; ++q) w.items[fill[a[q]]++] = q;
+    for (std::int64_t q = 0; q < Q; ++q) w.items[fill[b[q]]++] = q;
+    w.is_node.resize(n_vertices);
+    for (std::int64_t v = 0; v < n_vertices; ++v) w.is_node[v] = deg[v] != 2;
+    w.used.assign(Q, 0);
+    w.node_of.assign(n_vertices, -1);
+    for (std::int64_t u = 0; u < n_vertices; ++u) {
+        if (deg[u] == 2 || deg[u] == 0) continue;
+        w.node(u);
+        for (std::int64_t i = w.start[u]; i < w.start[u + 1]; ++i) {
+            if (!w.used[w.items[i]]) w.follow(u, w.items[i]);
+        }
+    }
+    for (std::int64_t q = 0; q < Q; ++q) {
+        if (w.used[q]) continue;  // else a loop of degree-2 vertices only
+        w.is_node[a[q]] = 1;
+        w.node(a[q]);
+        w.follow(a[q], q);
+    }
+    return {std::move(w.node_vertex), std::move(w.edge_nodes), std::move(w.order), std::move(w.offsets),
+            std::move(w.flips)};
+}
+
 py::tuple chains(std::int64_t n_vertices, const IntArray& pieces) {
     if (pieces.ndim() != 2 || pieces.shape(1) != 2 || n_vertices < 0) {
         throw std::invalid_argument("chains: pieces must be a (Q, 2) integer array");
@@ -68,38 +105,10 @@ py::tuple chains(std::int64_t n_vertices, const IntArray& pieces) {
             throw std::invalid_argument("chains: a piece's vertex is out of range");
         }
     }
-    Walker w{a.data(), b.data()};
+    ChainResult w;
     {
         py::gil_scoped_release release;
-        // incidence: at each vertex the pieces starting there, then those ending there, each in piece order
-        std::vector<std::int64_t> deg(n_vertices + 1, 0);
-        for (std::int64_t q = 0; q < Q; ++q) {
-            ++deg[a[q]];
-            ++deg[b[q]];
-        }
-        w.start.assign(n_vertices + 1, 0);
-        for (std::int64_t v = 0; v < n_vertices; ++v) w.start[v + 1] = w.start[v] + deg[v];
-        w.items.resize(2 * Q);
-        std::vector<std::int64_t> fill(w.start.begin(), w.start.end() - 1);
-        for (std::int64_t q = 0; q < Q; ++q) w.items[fill[a[q]]++] = q;
-        for (std::int64_t q = 0; q < Q; ++q) w.items[fill[b[q]]++] = q;
-        w.is_node.resize(n_vertices);
-        for (std::int64_t v = 0; v < n_vertices; ++v) w.is_node[v] = deg[v] != 2;
-        w.used.assign(Q, 0);
-        w.node_of.assign(n_vertices, -1);
-        for (std::int64_t u = 0; u < n_vertices; ++u) {
-            if (deg[u] == 2 || deg[u] == 0) continue;
-            w.node(u);
-            for (std::int64_t i = w.start[u]; i < w.start[u + 1]; ++i) {
-                if (!w.used[w.items[i]]) w.follow(u, w.items[i]);
-            }
-        }
-        for (std::int64_t q = 0; q < Q; ++q) {
-            if (w.used[q]) continue;  // else a loop of degree-2 vertices only
-            w.is_node[a[q]] = 1;
-            w.node(a[q]);
-            w.follow(a[q], q);
-        }
+        w = chain_pieces(n_vertices, a, b);
     }
     py::array_t<bool> flip_array(static_cast<py::ssize_t>(w.flips.size()));
     std::copy(w.flips.begin(), w.flips.end(), flip_array.mutable_data());

@@ -8,10 +8,20 @@ PYBIND11_MODULE(_core, m) {
     m.doc() = "medialedit's native core: Boost.Polygon's segment Voronoi diagram and the corridor funnel.";
     m.def("voronoi", &medialedit::voronoi, py::arg("a"), py::arg("b"),
           "voronoi(a, b) -> (vertices, edges, flags, cells, timing): the segment Voronoi diagram of a[i] -> b[i].");
+    m.def("kept_diagram", &medialedit::kept_diagram, py::arg("a"), py::arg("b"), py::arg("next"), py::arg("tol"),
+          "kept_diagram(a, b, next, tol) -> (True, vertices, pieces, piece_sites, curved, bare, timing) or "
+          "(False, (vertices, edges, flags, cells), bare, timing): the kept, checked part of the diagram.");
+    m.def("locate", &medialedit::locate, py::arg("a"), py::arg("b"), py::arg("points"),
+          "locate(a, b, points) -> int8 (k,): 1 inside the figure bounded by a[i] -> b[i], 0 outside, -1 unsure.");
     m.def("corridors", &medialedit::corridors, py::arg("padded"),
           "corridors(padded) -> (bs, ws, table): the portals of every corridor of a padded 0/1 mask.");
     m.def("closed_paths", &medialedit::closed_paths, py::arg("bflat"), py::arg("wflat"), py::arg("wp"),
           py::arg("table"), "closed_paths(bflat, wflat, wp, table) -> (points, offsets): each corridor's funnel.");
+    m.def("skeleton_graph", &medialedit::skeleton_graph, py::arg("vertices"), py::arg("pieces"),
+          py::arg("piece_sites"), py::arg("curved"), py::arg("a"), py::arg("b"), py::arg("scale"),
+          py::arg("sample_tol"),
+          "skeleton_graph(...) -> (nodes, node_radius, node_degree, edge_nodes, edge_offsets, points, piece_edge, "
+          "piece_offsets, piece_sites, piece_curved): the skeleton's arrays from the kept diagram.");
     m.def("chains", &medialedit::chains, py::arg("n_vertices"), py::arg("pieces"),
           "chains(n_vertices, pieces) -> (node_vertex, edge_nodes, piece_order, piece_flip, edge_piece_offsets).");
     m.def("box_pairs", &medialedit::box_pairs, py::arg("lo"), py::arg("hi"),

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 
 #include <cstdint>
+#include <vector>
 
 namespace medialedit {
 
@@ -22,8 +23,29 @@ py::tuple corridors(const ByteArray& padded);
 // The shortest closed path (funnel) of every corridor.
 py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_t wp, const IntArray& table);
 
+// The chains of pieces a[q] -> b[q] (the walk of chains(), for C++ callers).
+struct ChainResult {
+    std::vector<std::int64_t> node_vertex, edge_nodes, order, offsets;
+    std::vector<std::uint8_t> flips;
+};
+ChainResult chain_pieces(std::int64_t n_vertices, const std::vector<std::int64_t>& a,
+                         const std::vector<std::int64_t>& b);
+
+// The skeleton's graph arrays from the kept diagram: medialedit.core.medial.skeleton's graph steps.
+py::tuple skeleton_graph(const py::array_t<double, py::array::c_style | py::array::forcecast>& vertices,
+                         const IntArray& pieces, const IntArray& piece_sites, const py::array_t<bool>& curved,
+                         const IntArray& a, const IntArray& b, double scale, double sample_tol);
+
 // Voronoi pieces (Q, 2) merged into graph edges through the vertices of degree 2.
 py::tuple chains(std::int64_t n_vertices, const IntArray& pieces);
+
+// Boost's diagram of a[i] -> b[i] (b[i] = a[next[i]]) with its kept part classified and checked, or the raw
+// diagram when the pure checks must decide.
+py::tuple kept_diagram(const IntArray& a, const IntArray& b, const IntArray& nxt, double tol);
+
+// Where points lie against the figure bounded by segments a[i] -> b[i]: 1 inside, 0 outside, -1 unsure.
+py::array_t<std::int8_t> locate(const IntArray& a, const IntArray& b,
+                                const py::array_t<double, py::array::c_style | py::array::forcecast>& points);
 
 // Pairs (i < j) of closed boxes lo[i]..hi[i] that overlap or touch, sorted by (i, j).
 py::tuple box_pairs(const IntArray& lo, const IntArray& hi);

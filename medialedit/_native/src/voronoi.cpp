@@ -4,11 +4,10 @@
 //   flags (H, 2) bool (is_primary, is_linear); cells (C, 3) int64 rows (source index, source category in
 //   pyvoronoi's numbering, contains a point).
 // Boost's construction is timed here, in C++, so that callers can compare their whole stage with it.
-#include "native.hpp"
+#include "diagram.hpp"
 
 #include <boost/polygon/point_data.hpp>
 #include <boost/polygon/segment_data.hpp>
-#include <boost/polygon/voronoi.hpp>
 
 #include <chrono>
 #include <limits>
@@ -18,7 +17,7 @@
 namespace medialedit {
 
 namespace bp = boost::polygon;
-using Diagram = bp::voronoi_diagram<double>;
+using Diagram = VoronoiDiagram;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -63,17 +62,15 @@ std::int64_t category(bp::SourceCategory c) {
 
 }  // namespace
 
-py::tuple voronoi(const IntArray& a, const IntArray& b) {
+double construct_diagram(const IntArray& a, const IntArray& b, Diagram& vd) {
     std::vector<bp::segment_data<int>> segments = read_segments(a, b);
-    Diagram vd;
-    double construct = 0.0;
-    {
-        py::gil_scoped_release release;
-        const auto t0 = Clock::now();
-        bp::construct_voronoi(segments.begin(), segments.end(), &vd);
-        construct = seconds_since(t0);
-    }
-    const auto t1 = Clock::now();
+    py::gil_scoped_release release;
+    const auto t0 = Clock::now();
+    bp::construct_voronoi(segments.begin(), segments.end(), &vd);
+    return seconds_since(t0);
+}
+
+py::tuple read_back(const Diagram& vd) {
     const auto V = static_cast<py::ssize_t>(vd.vertices().size());
     const auto H = static_cast<py::ssize_t>(vd.edges().size());
     const auto C = static_cast<py::ssize_t>(vd.cells().size());
@@ -81,11 +78,11 @@ py::tuple voronoi(const IntArray& a, const IntArray& b) {
     IntArray edges({H, py::ssize_t(4)});
     py::array_t<bool> flags({H, py::ssize_t(2)});
     IntArray cells({C, py::ssize_t(3)});
+    double* pv = vertices.mutable_data();
+    std::int64_t* pe = edges.mutable_data();
+    bool* pf = flags.mutable_data();
+    std::int64_t* pc = cells.mutable_data();
     {
-        double* pv = vertices.mutable_data();
-        std::int64_t* pe = edges.mutable_data();
-        bool* pf = flags.mutable_data();
-        std::int64_t* pc = cells.mutable_data();
         py::gil_scoped_release release;
         const Diagram::vertex_type* v0 = vd.vertices().empty() ? nullptr : &vd.vertices().front();
         const Diagram::edge_type* e0 = vd.edges().empty() ? nullptr : &vd.edges().front();
@@ -108,10 +105,18 @@ py::tuple voronoi(const IntArray& a, const IntArray& b) {
             *pc++ = c.contains_point() ? 1 : 0;
         }
     }
+    return py::make_tuple(vertices, edges, flags, cells);
+}
+
+py::tuple voronoi(const IntArray& a, const IntArray& b) {
+    Diagram vd;
+    const double construct = construct_diagram(a, b, vd);
+    const auto t1 = Clock::now();
+    py::tuple arrays = read_back(vd);
     py::dict timing;
     timing["construct"] = construct;
     timing["read_back"] = seconds_since(t1);
-    return py::make_tuple(vertices, edges, flags, cells, timing);
+    return py::make_tuple(arrays[0], arrays[1], arrays[2], arrays[3], timing);
 }
 
 }  // namespace medialedit

@@ -27,6 +27,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
+from medialedit import _native
 from medialedit.core.errors import SkeletonError
 from medialedit.core.medial.checks import check_skeleton
 from medialedit.core.medial.graph import Chains, chains, incidence
@@ -38,6 +39,8 @@ from medialedit.core.shape import Figure, point_segment_distance, project_on_seg
 
 # The sampling aims a little below the promise, for the rounding of the last digits.
 _SAMPLE_TOLERANCE = 0.04
+#: Nodes a walk visits depth-first before it switches to one connected-components pass.
+_WALK_DEPTH_FIRST = 48
 
 
 @dataclass(frozen=True, eq=False)
@@ -405,33 +408,57 @@ class Skeleton:
         if u == v:  # a loop edge: leaving along it comes straight back
             edges = np.array([] if partial is not None else [e], dtype=np.int64)
             return Walk(edges=edges, partial_edge=partial, nodes=np.array([u]), returned=True)
-        seen_edges = {e}
-        seen_nodes = {far}
-        stack = [far]
-        returned = False
+        walked = self._walk_depth_first(e, far, blocked)
+        seen, returned = walked if walked is not None else self._walk_components(e, far, blocked)
+        edges = seen[self.edge_nodes[:, 0]] | seen[self.edge_nodes[:, 1]]
+        edges[e] = partial is None
+        return Walk(
+            edges=np.flatnonzero(edges).astype(np.int64),
+            partial_edge=partial,
+            nodes=np.flatnonzero(seen).astype(np.int64),
+            returned=returned,
+        )
+
+    def _walk_depth_first(self, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool] | None:
+        """(nodes reached, came back) of a depth-first walk from ``far`` that never enters ``blocked`` nor
+        takes edge ``e``; None once it has reached :data:`_WALK_DEPTH_FIRST` nodes (a large fragment: the
+        components pass is then faster, and gives the same)."""
         start, items = self._incidence
         en = self.edge_nodes
+        seen = np.zeros(self.n_nodes, dtype=bool)
+        seen[far] = True
+        taken = {e}
+        stack, count, returned = [far], 1, False
         while stack:
             n = stack.pop()
             for f in items[start[n] : start[n + 1]].tolist():
-                if f in seen_edges:
+                if f in taken:
                     continue
-                seen_edges.add(f)
+                taken.add(f)
                 m = int(en[f, 1] if en[f, 0] == n else en[f, 0])
                 if m == blocked:
                     returned = True
-                    continue
-                if m not in seen_nodes:
-                    seen_nodes.add(m)
+                elif not seen[m]:
+                    seen[m] = True
                     stack.append(m)
-        if partial is not None:
-            seen_edges.discard(e)
-        return Walk(
-            edges=np.array(sorted(seen_edges), dtype=np.int64),
-            partial_edge=partial,
-            nodes=np.array(sorted(seen_nodes), dtype=np.int64),
-            returned=returned,
-        )
+                    count += 1
+                    if count > _WALK_DEPTH_FIRST:
+                        return None
+        return seen, returned
+
+    def _walk_components(self, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool]:
+        """The same as :meth:`_walk_depth_first`, at any size: the nodes reached are the connected component of
+        ``far`` once the blocked node's edges are gone, and the walk comes back when an edge other than ``e``
+        joins one of them to the blocked node."""
+        en = self.edge_nodes
+        off = (en[:, 0] != blocked) & (en[:, 1] != blocked)
+        n = self.n_nodes
+        graph = coo_matrix((np.ones(int(off.sum())), (en[off, 0], en[off, 1])), shape=(n, n))
+        labels = connected_components(graph, directed=False)[1]
+        seen = labels == labels[far]
+        back = (seen[en[:, 0]] | seen[en[:, 1]]) & ~off
+        back[e] = False
+        return seen, bool(back.any())
 
     def check(self) -> None:
         """Raise :class:`SkeletonError` when an invariant does not hold.
@@ -480,6 +507,13 @@ def build_skeleton(figure: Figure) -> Skeleton:
     sc = inp.scale
     sites = inp.sites()
     site_is_point = np.arange(len(sites)) >= inp.n
+    if _native.core is not None:  # the same steps in one C++ call (the cross-check tests compare both)
+        names = ("nodes", "node_radius", "node_degree", "edge_nodes", "edge_offsets", "points", "piece_edge",
+                 "piece_offsets", "piece_sites", "piece_curved")
+        out = _native.core.skeleton_graph(dg.vertices, dg.pieces, dg.piece_sites, dg.curved, *inp.segments(), sc,
+                                          _SAMPLE_TOLERANCE * sc)
+        return _skeleton(inp, dict(zip(names, out, strict=True), sites=sites / sc, site_is_point=site_is_point),
+                         t1 - t0, time.perf_counter() - t1)
     vertices, dpieces = _split_boundary_vertices(dg.vertices, dg.pieces, dg.piece_sites, sites)
     ch = chains(len(vertices), dpieces)
     order, flip = ch.piece_order, ch.piece_flip
@@ -490,15 +524,17 @@ def build_skeleton(figure: Figure) -> Skeleton:
     curved = dg.curved[order]
     xy, r, first = _sample_pieces(vertices[ends[:, 0]], vertices[ends[:, 1]], psites, curved, sites, site_is_point, sc)
     arrays = _graph_arrays(ch, vertices / sc, xy / sc, r / sc, first)
-    t2 = time.perf_counter()
     arrays.update(sites=sites / sc, site_is_point=site_is_point, piece_sites=psites, piece_curved=curved)
+    return _skeleton(inp, arrays, t1 - t0, time.perf_counter() - t1)
+
+
+def _skeleton(inp, arrays: dict, voronoi_s: float, graph_s: float) -> Skeleton:
+    """The skeleton of these arrays, made read-only; an empty graph is refused."""
     for a in arrays.values():
         a.setflags(write=False)
     if len(arrays["nodes"]) == 0 or len(arrays["edge_nodes"]) == 0:
         raise SkeletonError("the figure has no skeleton")
-    return Skeleton(
-        figure=inp.figure, scale=sc, timings={"voronoi": t1 - t0, "graph": t2 - t1}, **arrays
-    )
+    return Skeleton(figure=inp.figure, scale=inp.scale, timings={"voronoi": voronoi_s, "graph": graph_s}, **arrays)
 
 
 def _sample_pieces(

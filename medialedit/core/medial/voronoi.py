@@ -55,15 +55,21 @@ _END_POINT = 2
 class Diagram:
     """The kept part of the Voronoi diagram (primary finite edges inside the figure), in scaled coordinates.
 
-    Attributes
+    Parameters
     ----------
-    input : the checked segments it was built from.
-    vertices : (V, 2) float64 Voronoi vertices (only those used by kept pieces, renumbered).
-    pieces : (Q, 2) int64 vertex numbers (start, end) of each kept Voronoi edge.
-    piece_sites : (Q, 2) int64 site numbers (left, right): the site whose cell lies on the left of the piece
-        going from start to end (in (x, y) numbers), then the one on the right.
-    curved : (Q,) bool, True for a parabolic piece (a point site against a segment site).
-    bare_counts : (vertices, edges, cells) of the raw Boost output, for reports.
+    input : SegmentInput
+        The checked segments it was built from.
+    vertices : (V, 2) float64 ndarray
+        The Voronoi vertices (only those used by kept pieces, renumbered).
+    pieces : (Q, 2) int64 ndarray
+        The vertex numbers (start, end) of each kept Voronoi edge.
+    piece_sites : (Q, 2) int64 ndarray
+        The site numbers (left, right): the site whose cell lies on the left of the piece going from start to
+        end (in (x, y) numbers), then the one on the right.
+    curved : (Q,) bool ndarray
+        True for a parabolic piece (a point site against a segment site).
+    bare_counts : (int, int, int)
+        (vertices, edges, cells) of the raw Boost output, for reports.
     """
 
     input: SegmentInput
@@ -153,9 +159,26 @@ def _read_back(V, E, C):
 def parabola_frame(focus: np.ndarray, s0: np.ndarray, s1: np.ndarray):
     """Local frames of parabolas with focus ``focus`` and directrix line s0-s1 (arrays of rows).
 
-    Returns (origin, d, n, h): the foot of the focus on the directrix, the unit direction of the directrix,
-    the unit normal towards the focus, and the focus's distance h > 0. A point p has local coordinates
-    x = (p - origin) . d, y = (p - origin) . n, and lies on the parabola when y = (x^2 + h^2) / (2 h).
+    A point p has local coordinates x = (p - origin) . d, y = (p - origin) . n, and lies on the parabola when
+    y = (x^2 + h^2) / (2 h).
+
+    Parameters
+    ----------
+    focus : (K, 2) ndarray
+        The foci.
+    s0, s1 : (K, 2) ndarray
+        Two distinct points of each directrix.
+
+    Returns
+    -------
+    origin : (K, 2) ndarray
+        The foot of the focus on the directrix.
+    d : (K, 2) ndarray
+        The unit direction of the directrix (from s0 to s1).
+    n : (K, 2) ndarray
+        The unit normal towards the focus.
+    h : (K,) ndarray
+        The focus's distance from the directrix, h > 0.
     """
     d = s1 - s0
     d = d / np.hypot(d[:, 0], d[:, 1])[:, None]
@@ -200,10 +223,45 @@ def voronoi_diagram(figure: Figure) -> Diagram:
 
 
 def diagram_of(inp: SegmentInput) -> Diagram:
-    """Construct, classify and check the Voronoi diagram of prepared segments."""
-    n = inp.n
+    """Construct, classify and check the Voronoi diagram of prepared segments.
+
+    On the native core one C++ call constructs the diagram and classifies and checks its kept part with the
+    same floating-point steps as :func:`_classify` (so the same arrays, bit for bit); whatever it cannot settle
+    for certain (a point too near the boundary for its exact inside test, a failed check) it hands back as the
+    raw diagram, and :func:`_classify` decides, and raises, as on the pure path.
+
+    Parameters
+    ----------
+    inp : SegmentInput
+        The prepared, checked segments (:func:`prepare_input`).
+
+    Returns
+    -------
+    Diagram
+        The kept part of the diagram.
+
+    Raises
+    ------
+    SkeletonError
+        For a diagram failing its checks.
+    """
     a, b = inp.segments()
-    vxy, edges, flags, cells = run_boost(a, b)
+    tol = 1e-9 * max(1.0, float(np.abs(a).max()))
+    if _native.core is not None:
+        ok, *out = _native.core.kept_diagram(a, b, inp.next, tol)
+        if ok:
+            vertices, pieces, piece_sites, curved, bare, _ = out
+            return Diagram(input=inp, vertices=vertices, pieces=pieces, piece_sites=piece_sites, curved=curved,
+                           bare_counts=tuple(bare))
+        vxy, edges, flags, cells = out[0]
+    else:
+        vxy, edges, flags, cells = run_boost(a, b)
+    return _classify(inp, vxy, edges, flags, cells, tol)
+
+
+def _classify(inp: SegmentInput, vxy, edges, flags, cells, tol: float) -> Diagram:
+    """The kept, checked part of Boost's diagram read back as arrays (see :func:`run_boost`)."""
+    n = inp.n
     # one half-edge per pair: Boost stores twins next to each other
     h = np.arange(0, len(edges), 2)
     if len(edges) % 2 or np.any(edges[h, 3] != h + 1):
@@ -220,7 +278,6 @@ def diagram_of(inp: SegmentInput) -> Diagram:
         shapely.affinity.scale(inp.figure, inp.scale, inp.scale, origin=(0, 0)) if inp.scale != 1.0 else inp.figure
     )
     shapely.prepare(fig_scaled)
-    tol = 1e-9 * max(1.0, float(np.abs(a).max()))
     _check_infinite(vxy, start[~finite], end[~finite], fig_scaled, tol)
     start, end, left, right, curved = start[finite], end[finite], left[finite], right[finite], curved[finite]
     keep = _inside(vxy[start], vxy[end], left, right, curved, sites, np.arange(2 * n) >= n, fig_scaled)

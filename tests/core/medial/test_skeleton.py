@@ -150,6 +150,9 @@ def test_refuses_garbage(monkeypatch):
     with pytest.raises(FigureError):
         build_skeleton(shapely.box(0, 0, 3e9, 1))
     # a diagram that fails its checks is refused with a SkeletonError, never turned into a wrong skeleton
+    from medialedit import _native
+
+    monkeypatch.setattr(_native, "core", None)  # natively the checks run in C++: tests/core/native/test_native_kept.py
     real = voronoi.run_boost
     monkeypatch.setattr(voronoi, "run_boost", lambda a, b: (lambda v, e, f, c: (v + 0.25, e, f, c))(*real(a, b)))
     with pytest.raises(SkeletonError, match="^the Voronoi diagram is broken: ") as info:

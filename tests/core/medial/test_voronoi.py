@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import shapely
 
+from medialedit import _native
 from medialedit.core.errors import SkeletonError
 from medialedit.core.medial import voronoi, voronoi_diagram
 
@@ -40,6 +41,7 @@ def test_diagram_vertices_are_equidistant_and_inside():
 
 
 def _corrupt(monkeypatch, change):
+    monkeypatch.setattr(_native, "core", None)  # natively the checks run in C++: tests/core/native/test_native_kept.py
     real = voronoi.run_boost
 
     def broken(a, b):
