@@ -16,7 +16,7 @@ _PROGRAM = r"""
 import json, sys
 from benchmarks.harness import horse_mask
 from medialedit.core.raster.boundary import trace_boundary
-from medialedit.core.medial.skeleton import build_skeleton
+from medialedit.core.medial import build_skeleton
 from medialedit.core.deform import resolve_joint, rotate_fragment
 import skimage.morphology
 scale, what = int(sys.argv[1]), sys.argv[2]

@@ -119,13 +119,16 @@ def _no_rotation(folder: Path, repeats: int) -> tuple[float, float, float]:
     return t_render, t_export, _pil_roundtrip_s(src, folder / "pil.png")
 
 
-def _colour_render(folder: Path, repeats: int) -> tuple[float, float, float]:
-    """(render ms, export ms, Pillow decode + encode ms) of one bend of the textured 2 MP horse."""
+def _colour_render(folder: Path, repeats: int) -> dict[str, float]:
+    """Times (ms) of one bend of the textured 2 MP horse: ``render`` (render_native of the bent document, its
+    motion cached), ``fresh`` (the render right after a new bend: undo, apply, render), ``patch`` and ``box``
+    (what the editor calls: render_patch and changed_box), ``export`` (with encoding) and ``pil`` (Pillow's
+    decode + encode of the same picture)."""
     from benchmarks.bench_deform import _scaled, _textured_source
     from medialedit.core.edit.document import EditDocument, Rotation
-    from medialedit.core.medial.skeleton import build_skeleton
+    from medialedit.core.medial import build_skeleton
     from medialedit.core.output.export import export_png
-    from medialedit.core.output.render import render_native
+    from medialedit.core.output.render import changed_box, render_native, render_patch
     from medialedit.core.raster.boundary import trace_boundary
 
     mask = horse_mask(4)
@@ -136,11 +139,22 @@ def _colour_render(folder: Path, repeats: int) -> tuple[float, float, float]:
     (x, y), (tx, ty) = _scaled(JOINT, 4), _scaled(TARGET, 4)
     doc.apply(Rotation(x, y, tx, ty, ANGLE))
     render_native(doc)  # the one-time look at the source (its kind, its border), cached on the document
-    t_render = median_ms(lambda: render_native(doc), max(repeats, 5))
-    t_export = median_ms(lambda: export_png(doc, folder / "colour.png"), repeats)
+    times = {"render": median_ms(lambda: render_native(doc), max(repeats, 5))}
+    fresh = []
+    for k in range(max(repeats, 5)):  # a new bend each time: its motion and region computed anew
+        doc.undo()
+        doc.apply(Rotation(x, y, tx, ty, ANGLE + 0.5 * (k + 1)))
+        t0 = time.perf_counter()
+        render_native(doc)
+        fresh.append(1000.0 * (time.perf_counter() - t0))
+    times["fresh"] = float(np.median(fresh))
+    times["patch"] = median_ms(lambda: render_patch(doc), max(repeats, 5))
+    times["box"] = median_ms(lambda: changed_box(doc), max(repeats, 5))
+    times["export"] = median_ms(lambda: export_png(doc, folder / "colour.png"), repeats)
     png = folder / "colour-src.png"
     Image.fromarray(source.rgba[..., :3]).save(png)
-    return t_render, t_export, 1000.0 * _pil_roundtrip_s(png, folder / "pil.png")
+    times["pil"] = 1000.0 * _pil_roundtrip_s(png, folder / "pil.png")
+    return times
 
 
 def _compression(folder: Path) -> list[list[object]]:
@@ -170,7 +184,7 @@ def run(ctx: Context) -> list[str]:
         folder = Path(tmp)
         rows, notes = _photo_size_rows(folder, ctx.quick)
         t_none, t_none_export, t_none_pil = _no_rotation(folder, repeats)
-        t_colour, t_colour_export, t_colour_pil = _colour_render(folder, repeats)
+        colour = _colour_render(folder, repeats)
         compression = _compression(folder)
     return [
         "## Rendering and writing at photo size",
@@ -186,9 +200,11 @@ def run(ctx: Context) -> list[str]:
         f"- no-rotation render at 4000 x 4000: {t_none:.3f} s (export with encoding {t_none_export:.2f} s; "
         f"Pillow decode+encode {t_none_pil:.2f} s), target <= {NO_ROTATION_TARGET_S:g} s: "
         f"{verdict(t_none, NO_ROTATION_TARGET_S)}",
-        f"- colour render of one bend of the 2 MP horse: {t_colour:.1f} ms (export with encoding "
-        f"{t_colour_export:.0f} ms; Pillow decode+encode {t_colour_pil:.0f} ms), target <= "
-        f"{COLOUR_RENDER_TARGET_MS:g} ms: {verdict(t_colour, COLOUR_RENDER_TARGET_MS)}",
+        f"- colour render of one bend of the 2 MP horse: {colour['render']:.1f} ms (export with encoding "
+        f"{colour['export']:.0f} ms; Pillow decode+encode {colour['pil']:.0f} ms), target <= "
+        f"{COLOUR_RENDER_TARGET_MS:g} ms: {verdict(colour['render'], COLOUR_RENDER_TARGET_MS)}; the first render "
+        f"after a new bend {colour['fresh']:.1f} ms; the editor's `render_patch` "
+        f"{colour['patch']:.1f} ms and `changed_box` {colour['box']:.2f} ms",
         "",
         f"PNG compression (written at zlib level {PNG_COMPRESS_LEVEL}):",
         "",

@@ -154,7 +154,7 @@ REFERENCES = {
     "medialedit.core.raster.lattice.shortest_closed_path": ("Lee", "Hershberger"),
     "medialedit.core.raster.boundary.trace_boundary": ("Mestetskii",),
     "medialedit.core.medial.voronoi.voronoi_diagram": ("Boost",),
-    "medialedit.core.medial.skeleton.build_skeleton": ("Mestetskii", "Boost"),
+    "medialedit.core.medial.build.build_skeleton": ("Mestetskii", "Boost"),
     "medialedit.core.medial.reconstruct.reconstruct": ("Mestetskii",),
     "medialedit.core.deform.cut.cut_fragment": ("Mestetskii",),
     "medialedit.core.deform.cut.rotate_fragment": ("Mestetskii",),

@@ -135,7 +135,10 @@ def object_notes(report: ObjectReport | None) -> list[str]:
 DROPPED_ADVICE = (
     "parts of zero width: isolated pixels and straight one-pixel lines; upsample the image to keep them"
 )
-FILLED_NOTE = "one-pixel pinholes and straight cracks of the background, inside the figure now"
+FILLED_NOTE = (
+    "one-pixel pinholes and straight cracks of the background, or the smallest holes beyond the 1000 a figure "
+    "keeps: inside the figure now"
+)
 
 
 def pixel_notes(dropped: int, filled: int, *, always: bool = False) -> list[str]:

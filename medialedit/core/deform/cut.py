@@ -33,7 +33,7 @@ from medialedit.core.deform.joint import (
     loop_message,
     tangent_direction,
 )
-from medialedit.core.deform.thinning import thin_figure
+from medialedit.core.deform.thinning import thinned
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial import Skeleton
 from medialedit.core.shape import (
@@ -121,21 +121,23 @@ class Cut:
         # an overlay may add stray lines where parts touch; the figure is the polygons
         return out if out.geom_type in ("Polygon", "MultiPolygon") else polygonal_part(out)
 
-    def result(self, angle_deg: float) -> Figure:
+    def result(self, angle_deg: float, *, thin: bool = True) -> Figure:
         """The new figure after turning by ``angle_deg``, made a clean figure.
 
         As :meth:`figure_at`, but the disk polygon gets the four points where the radii to the tangent points
         meet the circle (C1, C2 and their turned images) as extra vertices: the corners of the rest and of
         the turned part sit on the true circle, and without them the union would keep notches up to the
         chord error deep there, each a tiny concave corner that the next skeleton would sprout a branch for.
-        The union is then thinned (:func:`~medialedit.core.deform.thinning.thin_figure`): vertices that carry
-        no shape at :data:`~medialedit.core.deform.thinning.THIN_TOLERANCE` (0.02 px, below the chord error)
+        The union is then thinned (:func:`~medialedit.core.deform.thinning.thinned`): vertices that carry
+        no shape at :data:`~medialedit.core.deform.thinning.THIN_TOLERANCE` (0.04 px, below the chord error)
         go, so that long sessions do not pile up vertices; the boundary moves by less than that tolerance.
 
         Parameters
         ----------
         angle_deg : float
             The angle in degrees, counter-clockwise on screen.
+        thin : bool, default True
+            Thin the union (False: the plain union, as :func:`rotate_fragment` gives it).
 
         Returns
         -------
@@ -150,11 +152,13 @@ class Cut:
         """
         a = wrap_angle(check_angle(angle_deg))
         if self.tangents is None:
-            return _thinned(normalize_figure(self.figure_at(a)))
+            plain = normalize_figure(self.figure_at(a))
+            return _thinned(plain) if thin else plain
         moved = self.moving if a == 0.0 else rotate_geometry(self.moving, self.centre, a)
         corners = np.vstack([self.tangents, rotate_points(self.tangents, self.centre, a)])
         full_disk = _disk_through(self.disk, self.centre, self.radius, corners)
-        return _thinned(normalize_figure(shapely.union_all([self.rest, moved, full_disk])))
+        plain = normalize_figure(shapely.union_all([self.rest, moved, full_disk]))
+        return _thinned(plain) if thin else plain
 
 
 def cut_fragment(skeleton: Skeleton, joint: Joint) -> Cut:
@@ -205,7 +209,7 @@ def rotate_fragment(skeleton: Skeleton, joint: Joint, angle_deg: float) -> Figur
     """One full rotation: the figure with the joint's fragment turned by ``angle_deg``, normalized.
 
     ``union(rest, rotate(M_s), disk(O, r))`` with a disk of chord error <= 0.05 px, made valid, slivers
-    under 1e-3 px^2 removed.
+    under 1e-3 px^2 removed; not thinned (:meth:`Cut.result` with ``thin=False``).
 
     Parameters
     ----------
@@ -232,7 +236,7 @@ def rotate_fragment(skeleton: Skeleton, joint: Joint, angle_deg: float) -> Figur
        Fizmatlit, 2009 (in Russian): the figure as the union of its inscribed circles, cut at a circle.
     """
     angle = check_angle(angle_deg)
-    return cut_fragment(skeleton, joint).result(angle)
+    return cut_fragment(skeleton, joint).result(angle, thin=False)
 
 
 # --------------------------------------------------------------------------- the cut itself (pure geometry)
@@ -370,9 +374,8 @@ def _disk_through(
 
 
 def _thinned(figure: Figure) -> Figure:
-    """``figure`` thinned (see :mod:`medialedit.core.deform.thinning`), normalized again when a vertex went."""
-    thinned = thin_figure(figure)
-    return figure if thinned is figure else normalize_figure(thinned)
+    """``figure`` thinned (see :func:`~medialedit.core.deform.thinning.thinned`)."""
+    return thinned(figure)
 
 
 def _polygon(coords: np.ndarray) -> BaseGeometry:

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from medialedit.core.deform.fragment import fragment_segments, rest_arc_degrees, tangent_direction
 from medialedit.core.errors import DeformationError, SkeletonError
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint
 from medialedit.core.shape import point_segment_distance
@@ -171,85 +172,6 @@ def snap_joint(
     return point
 
 
-def _edge_part(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> np.ndarray:
-    """Samples (M, 3) of the side's edge from ``point`` to the side's far end (the point itself first).
-
-    The point may be a node (an end of the edge) or lie inside the edge.
-    """
-    e = int(side.edge)
-    pts = np.asarray(skeleton.edge_points(e), dtype=float)
-    u, v = (int(n) for n in skeleton.edge_nodes[e])
-    forward = bool(getattr(side, "forward", int(side.towards) == v))
-    if point.node is not None:
-        return pts if forward else pts[::-1]
-    here = np.array([[point.x, point.y, point.r]], dtype=float)
-    # the point lies inside the edge: the samples beyond its position on the side's end
-    d = np.hypot(pts[:, 0] - point.x, pts[:, 1] - point.y)
-    i = int(np.argmin(d))
-    # the nearest sample may lie just behind the point; decide with the along-edge direction
-    if forward:
-        if i < len(pts) - 1 and _behind(pts, i, point, +1):
-            i += 1
-        part = pts[i:]
-    else:
-        if i > 0 and _behind(pts, i, point, -1):
-            i -= 1
-        part = pts[: i + 1][::-1]
-    return np.vstack([here, part])
-
-
-def _behind(pts: np.ndarray, i: int, point: SkeletonPoint, step: int) -> bool:
-    """True when sample i lies behind ``point`` when walking along the edge in direction ``step``."""
-    ahead = pts[i + step, :2] - pts[i, :2]
-    rel = pts[i, :2] - (point.x, point.y)
-    return float(ahead @ rel) < 0.0
-
-
-def _edge_segments(skeleton: Skeleton, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The chords (a, b), each (M, 2), between consecutive samples of whole edges, vectorized over the offsets."""
-    edges = np.asarray(edges, dtype=int).ravel()
-    if edges.size == 0:
-        return np.empty((0, 2)), np.empty((0, 2))
-    offsets = np.asarray(skeleton.edge_offsets)
-    starts, ends = offsets[edges], offsets[edges + 1] - 1  # a chord starts at every sample but an edge's last
-    lengths = np.maximum(ends - starts, 0)
-    idx = np.repeat(starts - np.cumsum(lengths) + lengths, lengths) + np.arange(lengths.sum())
-    xy = np.asarray(skeleton.points)[:, :2]
-    return xy[idx], xy[idx + 1]
-
-
-def fragment_segments(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> tuple[np.ndarray, np.ndarray, bool]:
-    """The fragment on ``side`` of ``point`` as a polyline, and whether the walk returned to the point.
-
-    The chords (a, b) join consecutive samples of the fragment's edges; a walk that comes back to the point
-    means that the point lies on a loop around a hole.
-
-    Parameters
-    ----------
-    skeleton : Skeleton
-        The full skeleton.
-    point : SkeletonPoint
-        The joint (a node, or a point inside an edge).
-    side : Side
-        One of ``skeleton.sides(point)``.
-
-    Returns
-    -------
-    a, b : (M, 2) arrays
-        The chords, in pixels; the part of the point's own edge beyond the point starts at the point.
-    returned : bool
-        True when the walk came back to the point.
-    """
-    walk = skeleton.walk(point, side)
-    # the side's own edge is added once, oriented away from the point (from it, when the point lies inside it)
-    own = int(side.edge)
-    whole = np.array([e for e in np.asarray(walk.edges, dtype=int).ravel() if e != own], dtype=int)
-    a, b = _edge_segments(skeleton, whole)
-    part = _edge_part(skeleton, point, side)[:, :2]
-    a, b = np.vstack([a, part[:-1]]), np.vstack([b, part[1:]])
-    return a, b, bool(walk.returned)
-
-
 def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) -> Side:
     """The side of ``point`` whose fragment lies nearest to the target (tx, ty).
 
@@ -293,42 +215,6 @@ def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) 
         if d < best_d - 1e-12:
             best, best_d = side, d
     return best
-
-
-def rest_arc_degrees(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> float:
-    """The angle (degrees) of the joint circle's arc that borders the rest when ``side`` turns.
-
-    Near a disk laid back by an earlier rotation the skeleton has clusters of nodes joined by short
-    spokes to the disk polygon's corners; at some of them the side towards the target has both tangent
-    points on the same short piece of arc, and the cut would keep only a sliver: the rest arc is tiny.
-
-    Parameters
-    ----------
-    skeleton : Skeleton
-        The full skeleton.
-    point : SkeletonPoint
-        The joint.
-    side : Side
-        The side that would turn.
-
-    Returns
-    -------
-    float
-        The rest's arc in [0, 360] degrees; 0 when the side's tangent points or direction are degenerate.
-    """
-    o = np.array([point.x, point.y], dtype=float)
-    c = np.asarray(side.tangents, dtype=float).reshape(2, 2) - o
-    n = np.hypot(c[:, 0], c[:, 1])
-    if not np.all(n > 0):
-        return 0.0
-    u1, u2 = c[0] / n[0], c[1] / n[1]
-    between = math.degrees(math.acos(max(-1.0, min(1.0, float(u1 @ u2)))))
-    try:
-        d = tangent_direction(skeleton, point, side)
-    except DeformationError:
-        return 0.0
-    moving = between if float(d @ (u1 + u2)) >= 0.0 else 360.0 - between
-    return 360.0 - moving
 
 
 #: A cut whose rest keeps less than this arc of the joint circle (degrees) is a degenerate one (see
@@ -390,40 +276,18 @@ def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, 
     return fallback
 
 
-
-def tangent_direction(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> np.ndarray:
-    """The unit vector from the point along the side's edge.
-
-    Parameters
-    ----------
-    skeleton : Skeleton
-        The full skeleton.
-    point : SkeletonPoint
-        The joint.
-    side : Side
-        The side.
-
-    Returns
-    -------
-    ndarray (2,)
-        The direction of the chord to the edge's first sample clearly away from the point (or to the side's
-        far node).
-
-    Raises
-    ------
-    DeformationError
-        When the side has zero length.
-    """
-    part = _edge_part(skeleton, point, side)[:, :2]
-    rel = part - (point.x, point.y)
-    dist = np.hypot(rel[:, 0], rel[:, 1])
-    ok = np.flatnonzero(dist > 1e-6 * max(1.0, float(point.r)))
-    if ok.size == 0:
-        end = np.asarray(skeleton.nodes[int(side.towards)], dtype=float) - (point.x, point.y)
-        n = math.hypot(*end)
-        if n == 0.0:
-            raise DeformationError("the chosen side of the joint has zero length: nothing to turn")
-        return end / n
-    return rel[ok[0]] / dist[ok[0]]
-
-
+__all__ = [
+    "MIN_JOINT_RADIUS",
+    "MIN_REST_ARC",
+    "Joint",
+    "check_angle",
+    "check_finite",
+    "choose_side",
+    "corner_message",
+    "fragment_segments",
+    "loop_message",
+    "resolve_joint",
+    "rest_arc_degrees",
+    "snap_joint",
+    "tangent_direction",
+]

@@ -32,9 +32,10 @@ from medialedit.core.deform.joint import (
     resolve_joint,
     snap_joint,
 )
+from medialedit.core.deform.shown import nearest_shown, point_is_shown, side_is_shown
 from medialedit.core.errors import DeformationError, MedialEditError
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint
-from medialedit.core.shape import Figure, figure_covers, project_on_segments
+from medialedit.core.shape import Figure, figure_covers
 
 #: Cuts kept per click (one per resolved joint and side; a click's joints have a few sides each).
 MAX_SHARED_CUTS = 32
@@ -273,7 +274,7 @@ def pick(
         goal = (float(target[0]), float(target[1]))
     sel = _pick_at(skeleton, click, DEFAULT_SNAP if snap is None else float(snap), goal, shown, previous)
     if snap is None and shown is not None and not point_is_shown(skeleton, sel.point, shown):
-        moved = _nearest_shown(skeleton, click, shown)
+        moved = nearest_shown(skeleton, click, shown, DEFAULT_SNAP)
         if moved is not None:
             sel = _pick_at(skeleton, (moved.x, moved.y), 0.0, goal, shown, previous)
     return sel
@@ -301,62 +302,13 @@ def _pick_at(
     return sel
 
 
-def point_is_shown(skeleton: Skeleton, point: SkeletonPoint, shown: np.ndarray | None) -> bool:
-    """Whether ``point`` lies on the shown skeleton: inside a shown edge, or a node of one.
-
-    Parameters
-    ----------
-    skeleton : Skeleton
-        The full skeleton.
-    point : SkeletonPoint
-        A point of it.
-    shown : (E,) bool array or None
-        The shown edges; None: all.
-
-    Returns
-    -------
-    bool
-        True for every point when ``shown`` is None.
-    """
-    if shown is None:
-        return True
-    if point.node is None:
-        assert point.edge is not None  # not a node: a point inside an edge
-        return bool(shown[int(point.edge)])
-    ends = np.asarray(skeleton.edge_nodes)
-    return bool(np.any(shown[(ends == int(point.node)).any(axis=1)]))
-
-
-def _nearest_shown(skeleton: Skeleton, click: tuple[float, float], shown: np.ndarray) -> SkeletonPoint | None:
-    """The skeleton point on a shown edge nearest to ``click``, or None when there is none within its radius
-    plus :data:`DEFAULT_SNAP` of the click (the chords between samples locate it, the skeleton's exact search
-    then places it on the true piece)."""
-    offsets = np.asarray(skeleton.edge_offsets)
-    points = np.asarray(skeleton.points, dtype=float)
-    rows = [points[offsets[e] : offsets[e + 1], :2] for e in np.flatnonzero(shown)]
-    chords = [(r[:-1], r[1:]) for r in rows if len(r) >= 2]
-    if not chords:
-        return None
-    a = np.vstack([c[0] for c in chords])
-    b = np.vstack([c[1] for c in chords])
-    q = np.asarray(click, dtype=float)
-    feet, _t = project_on_segments(q[None, :], a, b)
-    foot = feet[int(np.argmin(np.hypot(*(feet - q).T)))]
-    point = skeleton.nearest_point(float(foot[0]), float(foot[1]))
-    if not point_is_shown(skeleton, point, shown):
-        return None
-    if np.hypot(point.x - click[0], point.y - click[1]) > point.r + DEFAULT_SNAP:
-        return None
-    return point
-
-
 def _pick_towards(
     skeleton: Skeleton, click: tuple[float, float], target: tuple[float, float], shown: np.ndarray | None,
     previous: Selection | None, snap: float = DEFAULT_SNAP,
 ) -> Selection:
     sel = _towards(skeleton, click, target, shown, snap, previous)
-    visible = [i for i, s in enumerate(sel.sides) if _is_shown(s, shown)]
-    if _is_shown(sel.side, shown) or not visible:
+    visible = [i for i, s in enumerate(sel.sides) if side_is_shown(s, shown)]
+    if side_is_shown(sel.side, shown) or not visible:
         return sel
     # the nearest side is a hidden spur: the shown side whose moving part holds the target turns instead
     for i in visible:
@@ -394,13 +346,9 @@ def _far_node(skeleton: Skeleton, side: Side) -> tuple[float, float]:
     return float(x), float(y)
 
 
-def _is_shown(side: Side, shown: np.ndarray | None) -> bool:
-    return shown is None or bool(shown[int(side.edge)])
-
-
 def _smallest(skeleton: Skeleton, point: SkeletonPoint, sides: tuple[Side, ...], shown: np.ndarray | None) -> int:
     """The index of the side leading to the fewest skeleton edges among the shown sides."""
-    sizes = [len(skeleton.walk(point, s).edges) + (0 if _is_shown(s, shown) else 10**9) for s in sides]
+    sizes = [len(skeleton.walk(point, s).edges) + (0 if side_is_shown(s, shown) else 10**9) for s in sides]
     return int(np.argmin(sizes))
 
 

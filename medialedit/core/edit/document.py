@@ -21,7 +21,7 @@ from shapely.errors import GEOSException
 
 from medialedit.core.deform import Cut, check_angle, cut_fragment, resolve_joint
 from medialedit.core.edit import session as _session
-from medialedit.core.edit.history import Rotation, SkeletonCell, SkeletonKeeper, Step, undoing_step
+from medialedit.core.edit.history import Rotation, SkeletonCell, SkeletonKeeper, Step, rotation_step, undoing_step
 from medialedit.core.edit.operations import Bend, Reach
 from medialedit.core.edit.session import CANVAS_MARGIN, MIN_CANVAS, SESSION_FORMAT, SESSION_VERSION, drawn_canvas
 from medialedit.core.errors import DeformationError
@@ -292,12 +292,7 @@ class EditDocument:
         step = undoing_step(self._steps[: self._applied], self._initial, rotation, angle)
         if step is None:
             cut = self.begin_preview(rotation.x, rotation.y, rotation.tx, rotation.ty, rotation.snap)
-            try:
-                figure = cut.result(angle)
-                skeleton = build_skeleton(figure)
-            except GEOSException as err:
-                raise DeformationError(f"the rotation at ({rotation.x:.1f}, {rotation.y:.1f}) failed: {err}") from None
-            step = Step(rotation, cut, angle, figure, self._keeper.hold(skeleton))
+            step = rotation_step(rotation, cut, angle, self._keeper)
         return self._push(step)
 
     def _push(self, step: Step | None) -> bool:

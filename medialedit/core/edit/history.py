@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+from shapely.errors import GEOSException
 
 from medialedit.core.deform import Cut
 from medialedit.core.errors import DeformationError, shorten
@@ -211,6 +212,38 @@ class Step:
         return f"Step({self._rotation!r}, angle={self._angle!r})"
 
 
+def rotation_step(rotation: Rotation, cut: Cut, angle: float, keeper: SkeletonKeeper) -> Step:
+    """The step of turning ``cut``'s part by ``angle``: the thinned union (:meth:`Cut.result`) and its skeleton.
+
+    Parameters
+    ----------
+    rotation : Rotation
+        The rotation as given.
+    cut : Cut
+        The cut of the current figure.
+    angle : float
+        The angle, wrapped into (-180, 180].
+    keeper : SkeletonKeeper
+        The document's keeper of recent skeletons.
+
+    Returns
+    -------
+    Step
+        The new step.
+
+    Raises
+    ------
+    DeformationError
+        When the geometry engine fails on the union.
+    """
+    try:
+        figure = cut.result(angle)
+        skeleton = build_skeleton(figure)
+    except GEOSException as err:
+        raise DeformationError(f"the rotation at ({rotation.x:.1f}, {rotation.y:.1f}) failed: {err}") from None
+    return Step(rotation, cut, angle, figure, keeper.hold(skeleton))
+
+
 def undoing_step(applied: list[Step], initial: SkeletonCell, rotation: Rotation, angle: float) -> Step | None:
     """The step that turns the last applied step's part back, or None when ``rotation`` is not that.
 
@@ -302,4 +335,4 @@ class SkeletonKeeper:
         return skeleton
 
 
-__all__ = ["KEEP_SKELETONS", "Rotation", "SkeletonCell", "SkeletonKeeper", "Step", "undoing_step"]
+__all__ = ["KEEP_SKELETONS", "Rotation", "SkeletonCell", "SkeletonKeeper", "Step", "rotation_step", "undoing_step"]

@@ -7,13 +7,14 @@ Voronoi stage underneath: :func:`prepare_input` / :class:`SegmentInput` / :func:
 integer segments) and :func:`voronoi_diagram` / :class:`Diagram`. Uses the shape stage only.
 """
 
+from medialedit.core.medial.build import build_skeleton
 from medialedit.core.medial.checks import check_skeleton
 from medialedit.core.medial.parabola import CHORD_TOLERANCE
 from medialedit.core.medial.points import Side, SkeletonPoint, Walk
 from medialedit.core.medial.prune import prune
 from medialedit.core.medial.reconstruct import reconstruct, reconstruct_raster
 from medialedit.core.medial.segments import SegmentInput, prepare_input, segment_problems
-from medialedit.core.medial.skeleton import Skeleton, build_skeleton
+from medialedit.core.medial.skeleton import Skeleton
 from medialedit.core.medial.voronoi import Diagram, voronoi_diagram
 
 __all__ = [

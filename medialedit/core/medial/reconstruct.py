@@ -91,7 +91,25 @@ def _hull_polygons(c1, r1, c2, r2) -> np.ndarray:
 
 
 def circle_pieces(skeleton, edges=None) -> np.ndarray:
-    """The polygons whose union is the union of the circles along the chosen edges (all edges by default)."""
+    """The polygons whose union is the union of the circles along the chosen edges (all edges by default).
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The skeleton.
+    edges : ndarray or sequence of int, optional
+        None (all edges), an (E,) bool mask or edge numbers.
+
+    Returns
+    -------
+    ndarray of shapely.Polygon
+        The pieces: hulls of consecutive circles and single circles, as polygons in pixels.
+
+    Raises
+    ------
+    ValueError
+        For a bool mask of the wrong length.
+    """
     E = skeleton.n_edges
     mask = np.ones(E, dtype=bool) if edges is None else _edge_mask(edges, E)
     pts = skeleton.points
@@ -180,6 +198,20 @@ def reconstruct_raster(skeleton, shape: tuple[int, int], edges=None) -> np.ndarr
 
     Pixel (row r, column c) is the point (x=c, y=r). Centres on the union's boundary count as inside (the
     union is grown by 1e-3 px to make that robust against the polygon's rounding).
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The skeleton.
+    shape : (int, int)
+        The raster's (H, W).
+    edges : ndarray or sequence of int, optional
+        None (all edges), an (E,) bool mask or edge numbers, as for :func:`reconstruct`.
+
+    Returns
+    -------
+    (H, W) bool ndarray
+        True where the pixel centre lies in the closed union of the circles.
     """
     H, W = int(shape[0]), int(shape[1])
     out = np.zeros((H, W), dtype=bool)

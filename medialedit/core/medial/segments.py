@@ -29,14 +29,20 @@ MAX_SCALED = 2**30 - 1  # |scaled coordinate| limit: inside int32, and int64 cro
 class SegmentInput:
     """The figure as checked integer segments.
 
-    Attributes
+    Parameters
     ----------
-    figure : the figure in input units, exactly the polygon that went in (after rounding, when scaled).
-    scale : 1.0 for an integer figure, ``SCALE`` otherwise; scaled = input units * scale.
-    vertices : (n, 2) int64 scaled ring vertices, rings one after another.
-    next : (n,) int64, index of the following vertex of the same ring (segment i = vertices[i] -> vertices[next[i]]).
-    ring : (n,) int64 ring number of each vertex (in the order of ``figure_rings``: each exterior, then its holes).
-    polygon : (n,) int64 number of the polygon (component) of each vertex.
+    figure : shapely.Polygon or shapely.MultiPolygon
+        The figure in input units, exactly the polygon that went in (after rounding, when scaled).
+    scale : float
+        1.0 for an integer figure, ``SCALE`` otherwise; scaled = input units * scale.
+    vertices : (n, 2) int64 ndarray
+        The scaled ring vertices, rings one after another.
+    next : (n,) int64 ndarray
+        The index of the following vertex of the same ring (segment i = vertices[i] -> vertices[next[i]]).
+    ring : (n,) int64 ndarray
+        The ring number of each vertex (in the order of ``figure_rings``: each exterior, then its holes).
+    polygon : (n,) int64 ndarray
+        The number of the polygon (component) of each vertex.
     """
 
     figure: shapely.Polygon | shapely.MultiPolygon
@@ -48,14 +54,27 @@ class SegmentInput:
 
     @property
     def n(self) -> int:
+        """The number of vertices (and of segments)."""
         return len(self.vertices)
 
     def segments(self) -> tuple[np.ndarray, np.ndarray]:
-        """(a, b): the (n, 2) int64 start and end points of the segments."""
+        """(a, b): the start and end points of the segments.
+
+        Returns
+        -------
+        a, b : (n, 2) int64 ndarrays
+            Segment i runs from ``a[i]`` to ``b[i]``.
+        """
         return self.vertices, self.vertices[self.next]
 
     def sites(self) -> np.ndarray:
-        """(2n, 4) float64 scaled sites (x0, y0, x1, y1): segments first, then the point sites."""
+        """The scaled sites (x0, y0, x1, y1): segments first, then the point sites.
+
+        Returns
+        -------
+        (2n, 4) float64 ndarray
+            Row i < n is segment i; row n + i is the point site at its start (x0 = x1, y0 = y1).
+        """
         a, b = self.segments()
         seg = np.hstack([a, b])
         pts = np.hstack([a, a])
@@ -162,12 +181,20 @@ def prepare_input(figure) -> SegmentInput:
 
     Parameters
     ----------
-    figure : shapely Polygon or MultiPolygon, in pixels (x = column, y = row).
+    figure : shapely.Polygon or shapely.MultiPolygon
+        The figure, in pixels (x = column, y = row).
+
+    Returns
+    -------
+    SegmentInput
+        The checked integer segments.
 
     Raises
     ------
-    FigureError : empty, NaN/inf, or coordinates beyond the 32-bit range after scaling.
-    SkeletonError : segments that still break Boost's input rules after the repair.
+    FigureError
+        Empty, NaN/inf, or coordinates beyond the 32-bit range after scaling.
+    SkeletonError
+        Segments that still break Boost's input rules after the repair.
     """
     polys = _polygons(figure)
     if not polys:
@@ -294,14 +321,19 @@ def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tup
 
     Parameters
     ----------
-    a, b : (n, 2) integer start and end points (|coordinate| < 2**30).
-    limit : at most this many problems are described.
-    pairs : the candidate pairs and orientations of these segments (``_pair_orientations(a, b)``), when known.
+    a, b : (n, 2) integer ndarrays
+        The start and end points (|coordinate| < 2**30).
+    limit : int, default 5
+        At most this many problems are described.
+    pairs : tuple or None, default None
+        The candidate pairs and orientations of these segments (``_pair_orientations(a, b)``), when known.
 
     Returns
     -------
-    Descriptions of problems: zero-length or duplicate segments, crossings, an endpoint inside another segment
-    (a T junction or a collinear overlap). Segments sharing endpoints are fine, and so are parallel ones.
+    list of str
+        Descriptions of problems: zero-length or duplicate segments, crossings, an endpoint inside another
+        segment (a T junction or a collinear overlap). Segments sharing endpoints are fine, and so are parallel
+        ones.
     """
     a = np.asarray(a, dtype=np.int64)
     b = np.asarray(b, dtype=np.int64)

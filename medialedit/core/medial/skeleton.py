@@ -16,7 +16,6 @@ with its two generating sites, (left, right) as seen going from u to v in (x, y)
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -27,20 +26,12 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import cKDTree
 
-from medialedit import _native
-from medialedit.core.errors import SkeletonError
 from medialedit.core.medial.checks import check_skeleton
-from medialedit.core.medial.graph import Chains, chains, incidence
+from medialedit.core.medial.graph import incidence
 from medialedit.core.medial.nearest import ChordTree, chord_tree, nearest_point
-from medialedit.core.medial.parabola import sample_arcs
 from medialedit.core.medial.points import Side, SkeletonPoint, Walk
-from medialedit.core.medial.voronoi import voronoi_diagram
-from medialedit.core.shape import Figure, point_segment_distance, project_on_segments
-
-# The sampling aims a little below the promise, for the rounding of the last digits.
-_SAMPLE_TOLERANCE = 0.04
-#: Nodes a walk visits depth-first before it switches to one connected-components pass.
-_WALK_DEPTH_FIRST = 48
+from medialedit.core.medial.walk import walk_fragment
+from medialedit.core.shape import project_on_segments
 
 
 @dataclass(frozen=True, eq=False)
@@ -394,71 +385,7 @@ class Skeleton:
         ValueError
             When a point inside an edge is given a side along another edge.
         """
-        e = int(side.edge)
-        u, v = (int(k) for k in self.edge_nodes[e])
-        far = int(side.towards)
-        if point.node is not None:
-            blocked = int(point.node)
-            partial = None
-        else:
-            if point.edge != e:
-                raise ValueError("the side does not belong to the point's edge")
-            blocked = u if side.forward else v
-            partial = e
-        if u == v:  # a loop edge: leaving along it comes straight back
-            edges = np.array([] if partial is not None else [e], dtype=np.int64)
-            return Walk(edges=edges, partial_edge=partial, nodes=np.array([u]), returned=True)
-        walked = self._walk_depth_first(e, far, blocked)
-        seen, returned = walked if walked is not None else self._walk_components(e, far, blocked)
-        edges = seen[self.edge_nodes[:, 0]] | seen[self.edge_nodes[:, 1]]
-        edges[e] = partial is None
-        return Walk(
-            edges=np.flatnonzero(edges).astype(np.int64),
-            partial_edge=partial,
-            nodes=np.flatnonzero(seen).astype(np.int64),
-            returned=returned,
-        )
-
-    def _walk_depth_first(self, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool] | None:
-        """(nodes reached, came back) of a depth-first walk from ``far`` that never enters ``blocked`` nor
-        takes edge ``e``; None once it has reached :data:`_WALK_DEPTH_FIRST` nodes (a large fragment: the
-        components pass is then faster, and gives the same)."""
-        start, items = self._incidence
-        en = self.edge_nodes
-        seen = np.zeros(self.n_nodes, dtype=bool)
-        seen[far] = True
-        taken = {e}
-        stack, count, returned = [far], 1, False
-        while stack:
-            n = stack.pop()
-            for f in items[start[n] : start[n + 1]].tolist():
-                if f in taken:
-                    continue
-                taken.add(f)
-                m = int(en[f, 1] if en[f, 0] == n else en[f, 0])
-                if m == blocked:
-                    returned = True
-                elif not seen[m]:
-                    seen[m] = True
-                    stack.append(m)
-                    count += 1
-                    if count > _WALK_DEPTH_FIRST:
-                        return None
-        return seen, returned
-
-    def _walk_components(self, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool]:
-        """The same as :meth:`_walk_depth_first`, at any size: the nodes reached are the connected component of
-        ``far`` once the blocked node's edges are gone, and the walk comes back when an edge other than ``e``
-        joins one of them to the blocked node."""
-        en = self.edge_nodes
-        off = (en[:, 0] != blocked) & (en[:, 1] != blocked)
-        n = self.n_nodes
-        graph = coo_matrix((np.ones(int(off.sum())), (en[off, 0], en[off, 1])), shape=(n, n))
-        labels = connected_components(graph, directed=False)[1]
-        seen = labels == labels[far]
-        back = (seen[en[:, 0]] | seen[en[:, 1]]) & ~off
-        back[e] = False
-        return seen, bool(back.any())
+        return walk_fragment(self, point, side)
 
     def check(self) -> None:
         """Raise :class:`SkeletonError` when an invariant does not hold.
@@ -471,152 +398,3 @@ class Skeleton:
             Naming the first invariant that fails.
         """
         check_skeleton(self)
-
-
-def build_skeleton(figure: Figure) -> Skeleton:
-    """The full (never pruned) skeleton of a figure (docs/method.md, step 2).
-
-    Parameters
-    ----------
-    figure : Figure
-        A shapely Polygon or MultiPolygon in pixels (x = column, y = row); several components and holes are
-        fine.
-
-    Returns
-    -------
-    Skeleton
-        The exact medial axis with its radial function, as an array-based graph.
-
-    Raises
-    ------
-    FigureError
-        For an unusable figure (empty, NaN, coordinates too large).
-    SkeletonError
-        For input or a diagram that fails the exact checks even after repair (never a wrong skeleton).
-
-    References
-    ----------
-    .. [1] L. M. Mestetskii, "Continuous morphology of binary images: figures, skeletons, circulars",
-       Fizmatlit, 2009 (in Russian): the skeleton and radial function of a polygonal figure.
-    .. [2] Boost.Polygon, Voronoi diagram of points and segments (A. Sydorchuk), through ``pyvoronoi``.
-    """
-    t0 = time.perf_counter()
-    dg = voronoi_diagram(figure)
-    t1 = time.perf_counter()
-    inp = dg.input
-    sc = inp.scale
-    sites = inp.sites()
-    site_is_point = np.arange(len(sites)) >= inp.n
-    if _native.core is not None:  # the same steps in one C++ call (the cross-check tests compare both)
-        names = ("nodes", "node_radius", "node_degree", "edge_nodes", "edge_offsets", "points", "piece_edge",
-                 "piece_offsets", "piece_sites", "piece_curved")
-        out = _native.core.skeleton_graph(dg.vertices, dg.pieces, dg.piece_sites, dg.curved, *inp.segments(), sc,
-                                          _SAMPLE_TOLERANCE * sc)
-        return _skeleton(inp, dict(zip(names, out, strict=True), sites=sites / sc, site_is_point=site_is_point),
-                         t1 - t0, time.perf_counter() - t1)
-    vertices, dpieces = _split_boundary_vertices(dg.vertices, dg.pieces, dg.piece_sites, sites)
-    ch = chains(len(vertices), dpieces)
-    order, flip = ch.piece_order, ch.piece_flip
-    ends = dpieces[order]
-    ends = np.where(flip[:, None], ends[:, ::-1], ends)
-    psites = dg.piece_sites[order]
-    psites = np.where(flip[:, None], psites[:, ::-1], psites)  # (left, right) as seen from u to v
-    curved = dg.curved[order]
-    xy, r, first = _sample_pieces(vertices[ends[:, 0]], vertices[ends[:, 1]], psites, curved, sites, site_is_point, sc)
-    arrays = _graph_arrays(ch, vertices / sc, xy / sc, r / sc, first)
-    arrays.update(sites=sites / sc, site_is_point=site_is_point, piece_sites=psites, piece_curved=curved)
-    return _skeleton(inp, arrays, t1 - t0, time.perf_counter() - t1)
-
-
-def _skeleton(inp, arrays: dict, voronoi_s: float, graph_s: float) -> Skeleton:
-    """The skeleton of these arrays, made read-only; an empty graph is refused."""
-    for a in arrays.values():
-        a.setflags(write=False)
-    if len(arrays["nodes"]) == 0 or len(arrays["edge_nodes"]) == 0:
-        raise SkeletonError("the figure has no skeleton")
-    return Skeleton(figure=inp.figure, scale=inp.scale, timings={"voronoi": voronoi_s, "graph": graph_s}, **arrays)
-
-
-def _sample_pieces(
-    p0: np.ndarray, p1: np.ndarray, psites: np.ndarray, curved: np.ndarray, sites: np.ndarray,
-    site_is_point: np.ndarray, sc: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Samples of every piece, piece after piece, and their exact radii (scaled units): straight pieces by their
-    ends, arcs from focus and directrix. Returns (xy, r, first): first[q] is piece q's first sample."""
-    Q = len(p0)
-    counts = np.full(Q, 2, dtype=np.int64)
-    c = np.flatnonzero(curved)
-    lp = site_is_point[psites[c, 0]]
-    focus_site = np.where(lp, psites[c, 0], psites[c, 1])
-    seg_site = np.where(lp, psites[c, 1], psites[c, 0])
-    ccounts, cxy = sample_arcs(
-        p0[c], p1[c], sites[focus_site, 0:2], sites[seg_site, 0:2], sites[seg_site, 2:4], _SAMPLE_TOLERANCE * sc
-    )
-    counts[c] = ccounts
-    first = np.cumsum(counts) - counts
-    xy = np.empty((int(counts.sum()), 2))
-    xy[first] = p0
-    xy[first + counts - 1] = p1
-    if len(c):
-        k = np.arange(len(cxy)) - np.repeat(np.cumsum(ccounts) - ccounts, ccounts)
-        xy[np.repeat(first[c], ccounts) + k] = cxy
-    radius_site = psites[:, 0].copy()
-    radius_site[c] = focus_site
-    s = sites[radius_site[np.repeat(np.arange(Q), counts)]]
-    return xy, point_segment_distance(xy, s[:, 0:2], s[:, 2:4]), first
-
-
-def _graph_arrays(ch: Chains, vertices: np.ndarray, xy: np.ndarray, r: np.ndarray, first: np.ndarray) -> dict:
-    """The skeleton's node, edge, sample and piece arrays (pixels) from the chains and the pieces' samples.
-
-    Each non-first piece's start is dropped (it is the previous piece's end), and every node gets one radius,
-    the same in every edge that ends there.
-    """
-    Q = len(first)
-    E = len(ch.edge_nodes)
-    piece_edge = np.repeat(np.arange(E), np.diff(ch.edge_piece_offsets))
-    is_first = np.zeros(Q, dtype=bool)
-    is_first[ch.edge_piece_offsets[:-1]] = True
-    keep = np.ones(len(xy), dtype=bool)
-    keep[first[~is_first]] = False
-    new_index = np.cumsum(keep) - 1
-    piece_offsets = np.append(new_index[first], int(keep.sum()))
-    points = np.column_stack([xy[keep], r[keep]])
-    edge_offsets = np.append(piece_offsets[ch.edge_piece_offsets[:-1]], len(points))
-    edge_nodes = ch.edge_nodes.copy()
-    N = len(ch.node_vertex)
-    node_radius = np.zeros(N)
-    node_radius[edge_nodes[:, 0]] = points[edge_offsets[:-1], 2]
-    node_radius[edge_nodes[:, 1]] = points[edge_offsets[1:] - 1, 2]
-    points[edge_offsets[:-1], 2] = node_radius[edge_nodes[:, 0]]
-    points[edge_offsets[1:] - 1, 2] = node_radius[edge_nodes[:, 1]]
-    return dict(
-        nodes=vertices[ch.node_vertex], node_radius=node_radius,
-        node_degree=np.bincount(edge_nodes.ravel(), minlength=N), edge_nodes=edge_nodes,
-        edge_offsets=edge_offsets, points=points, piece_edge=piece_edge, piece_offsets=piece_offsets,
-    )
-
-
-def _split_boundary_vertices(vertices: np.ndarray, pieces: np.ndarray, piece_sites: np.ndarray, sites: np.ndarray):
-    """Give every piece end at a Voronoi vertex of radius 0 (a corner of the boundary) a vertex of its own.
-
-    Where corners of several rings or parts coincide (parts touching at a point, a hole touching the exterior),
-    the skeleton must not run through the corner: each piece ending there ends at its own end node.
-    """
-    Q = len(pieces)
-    inc_piece = np.concatenate([np.arange(Q), np.arange(Q)])
-    inc_end = np.concatenate([np.zeros(Q, dtype=np.int64), np.ones(Q, dtype=np.int64)])
-    inc_vertex = pieces[inc_piece, inc_end]
-    s = sites[piece_sites[inc_piece, 0]]
-    r = point_segment_distance(vertices[inc_vertex], s[:, 0:2], s[:, 2:4])
-    sel = np.flatnonzero(r == 0)
-    if not len(sel):
-        return vertices, pieces
-    sel = sel[np.argsort(inc_vertex[sel], kind="stable")]
-    first = np.concatenate([[True], inc_vertex[sel][1:] != inc_vertex[sel][:-1]])
-    extra = sel[~first]
-    if not len(extra):
-        return vertices, pieces
-    pieces = pieces.copy()
-    pieces[inc_piece[extra], inc_end[extra]] = len(vertices) + np.arange(len(extra))
-    return np.vstack([vertices, vertices[inc_vertex[extra]]]), pieces

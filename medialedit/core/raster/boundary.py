@@ -19,6 +19,12 @@ off the border whose centres lie on one line (a one-pixel pinhole, a straight on
 area: they end up inside the figure and are counted in :attr:`Boundary.filled_pixels`. (The tests check
 these counts against scipy's labels on random masks.)
 
+A figure keeps at most :data:`MAX_HOLES` holes (background components off the border, 4-connected). Beyond that
+the mask is a texture rather than a shape (a sponge, a mesh, noise): every hole costs a ring to trace and sites
+for the skeleton, and 10^5 tiny holes took 47 s and 3 GB. So the holes are ranked by their pixel count and all
+but the largest :data:`MAX_HOLES` are filled before tracing (ties: the first in reading order stays); their
+pixels are counted in :attr:`Boundary.filled_pixels` and their number in :attr:`Boundary.holes_filled`.
+
 Cost: numpy passes over the mask find the two-coloured horizontal edges (one per ring at least); the Python
 walk and funnel then touch only the corridors, so they grow with the boundary length, not the area.
 """
@@ -37,12 +43,15 @@ from medialedit.core.errors import FigureError
 from medialedit.core.raster import lattice as _lattice
 from medialedit.core.shape import Figure, clean_ring, polygonal_part
 
+#: The most holes a traced figure keeps; the smallest beyond these are filled (see the module docstring).
+MAX_HOLES = 1000
+
 
 @dataclass(frozen=True)
 class Boundary:
     """The traced figure of a mask.
 
-    Attributes
+    Parameters
     ----------
     figure : Polygon or MultiPolygon
         Valid, integer vertices in image coordinates, exteriors counter-clockwise and holes clockwise in
@@ -53,9 +62,12 @@ class Boundary:
         Polygons of the figure.
     holes : int
         Holes of the figure, over all its polygons.
-    filled_pixels : int
+    filled_pixels : int, default 0
         Background pixels whose centres lie inside the figure: those of zero-width background parts (a
-        one-pixel pinhole, a straight one-pixel crack), which no valid polygon can leave out.
+        one-pixel pinhole, a straight one-pixel crack), which no valid polygon can leave out, and those of the
+        holes filled beyond :data:`MAX_HOLES`.
+    holes_filled : int, default 0
+        Holes filled because the mask had more than :data:`MAX_HOLES` (the smallest ones).
     """
 
     figure: Figure
@@ -63,6 +75,7 @@ class Boundary:
     components: int
     holes: int
     filled_pixels: int = 0
+    holes_filled: int = 0
 
     @property
     def vertex_count(self) -> int:
@@ -70,13 +83,15 @@ class Boundary:
         return int(sum(len(r.coords) - 1 for p in shapely.get_parts(self.figure) for r in _rings(p)))
 
 
-def trace_boundary(mask: np.ndarray) -> Boundary:
+def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
     """The minimal-perimeter polygon of a figure mask (docs/method.md, step 1).
 
     Parameters
     ----------
     mask : ndarray (H, W) bool
         True = figure.
+    max_holes : int, default MAX_HOLES
+        The most holes kept: of more, the smallest are filled first (see the module docstring).
 
     Returns
     -------
@@ -105,6 +120,10 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
     padded = np.zeros((h + 2, wp), dtype=np.uint8)
     padded[1:-1, 1:-1] = arr.astype(bool, copy=False)
     bflat, wflat, corridors = _lattice.walk_corridors(padded)
+    holes_filled = hole_pixels = 0
+    if sum(1 for c in corridors if not c[2]) > max_holes:
+        holes_filled, hole_pixels = _fill_smallest_holes(padded, max(0, int(max_holes)))
+        bflat, wflat, corridors = _lattice.walk_corridors(padded)
     shells, holes, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, corridors)
 
     if not shells:
@@ -127,11 +146,26 @@ def trace_boundary(mask: np.ndarray) -> Boundary:
         dropped_pixels=dropped,
         components=len(parts),
         holes=int(sum(len(p.interiors) for p in parts)),
-        filled_pixels=filled,
+        filled_pixels=filled + hole_pixels,
+        holes_filled=holes_filled,
     )
 
 
-Loop = tuple[list[tuple[int, int]], int]  # a ring's vertices, and a black point of the component it belongs to
+def _fill_smallest_holes(padded: np.ndarray, keep: int) -> tuple[int, int]:
+    """Fill, in place, all but the ``keep`` largest holes of the padded mask (4-connected background components
+    off the border; ties: the first in reading order stays); (holes filled, pixels filled)."""
+    labels, n = ndimage.label(padded == 0)
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)
+    ids = np.arange(1, n + 1)
+    ids = ids[ids != labels[0, 0]]  # the padding joins everything on the border into one component
+    order = ids[np.lexsort((ids, -sizes[ids]))]
+    fill = np.zeros(n + 1, dtype=bool)
+    fill[order[keep:]] = True
+    padded[fill[labels]] = 1
+    return int(len(order) - min(keep, len(order))), int(sizes[fill].sum())
+
+
+Loop = tuple[np.ndarray, int]  # a ring's (m, 2) vertices, and a black point of the component it belongs to
 Corridor = _lattice.Corridor  # (first portal, end, outer, a black point of it)
 
 
@@ -147,7 +181,7 @@ def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: li
     dropped_whole: list[tuple[int, int]] = []
     filled_whole: list[tuple[int, int]] = []
     paths = _lattice.closed_paths(bflat, wflat, wp, corridors)
-    for (first, end, outer, b), (loops, lost) in zip(corridors, _lattice.ring_loops(paths), strict=True):
+    for (first, end, outer, b), (loops, signs, lost) in zip(corridors, _lattice.corridor_loops(paths), strict=True):
         if not loops:
             # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
             # (all its pixels filled).
@@ -155,8 +189,8 @@ def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: li
             continue
         if lost:
             partial.append((first, end, lost))
-        for loop in loops:
-            (shells if _lattice.signed_area2(loop) > 0 else holes).append((loop, b))
+        for loop, sign in zip(loops, signs, strict=True):
+            (shells if sign > 0 else holes).append((loop, b))
     return shells, holes, partial, dropped_whole, filled_whole
 
 
@@ -171,7 +205,7 @@ def _assemble(
     A hole belongs to the 8-connected component of the black points on its corridor; within a component
     with several outer loops (it touches itself at a point), to the smallest one that contains it.
     """
-    members: list[list[list[tuple[int, int]]]] = [[] for _ in shells]
+    members: list[list[np.ndarray]] = [[] for _ in shells]
     if holes and len(shells) == 1:
         members[0] = [loop for loop, _ in holes]
     elif holes:
@@ -185,17 +219,20 @@ def _assemble(
                 members[candidates[0]].append(loop)
             elif candidates:
                 members[_smallest_container(loop, [shells[i][0] for i in candidates], candidates)].append(loop)
-    polys = [Polygon(shell, member) for (shell, _), member in zip(shells, members, strict=True)]
+    polys = _polygons(shells, members)
     repaired = False
-    for i, poly in enumerate(polys):
-        if not poly.is_valid:
-            # A hole touching its outer ring or another hole along a segment (a zero-width link):
-            # the difference cuts the figure there.
-            outer = Polygon(shells[i][0])
-            polys[i] = outer.difference(shapely.union_all([Polygon(hl) for hl in members[i]]))
-            repaired = True
-    parts = [p for poly in polys for p in shapely.get_parts(polygonal_part(poly)) if not p.is_empty]
-    result: Figure = parts[0] if len(parts) == 1 else MultiPolygon(parts)
+    parts = []
+    for i, valid in enumerate(shapely.is_valid(polys).tolist()):
+        if valid:
+            parts.append(polys[i])
+            continue
+        # A hole touching its outer ring or another hole along a segment (a zero-width link):
+        # the difference cuts the figure there.
+        outer = Polygon(shells[i][0])
+        fixed = outer.difference(shapely.union_all([Polygon(hl) for hl in members[i]]))
+        parts.extend(p for p in shapely.get_parts(polygonal_part(fixed)) if not p.is_empty)
+        repaired = True
+    result: Figure = parts[0] if len(parts) == 1 else shapely.multipolygons(parts)
     if not result.is_valid:
         result = shapely.union_all(parts)
         repaired = True
@@ -204,7 +241,22 @@ def _assemble(
     return result, repaired
 
 
-def _smallest_container(loop: list[tuple[int, int]], outers: list[list[tuple[int, int]]], ids: list[int]) -> int:
+def _polygons(shells: list[Loop], members: list[list[np.ndarray]]) -> np.ndarray:
+    """All polygons (shell, its holes) at once, as an array of shapely Polygons."""
+    rings: list[np.ndarray] = []
+    owner: list[int] = []
+    for i, ((shell, _), member) in enumerate(zip(shells, members, strict=True)):
+        rings.append(shell)
+        rings.extend(member)
+        owner.extend([i] * (1 + len(member)))
+    sizes = [len(r) for r in rings]
+    ring_geoms = shapely.linearrings(
+        np.concatenate(rings).astype(np.float64), indices=np.repeat(np.arange(len(rings)), sizes)
+    )
+    return shapely.polygons(ring_geoms, indices=np.asarray(owner, dtype=np.int64))
+
+
+def _smallest_container(loop: np.ndarray, outers: list[np.ndarray], ids: list[int]) -> int:
     hole = Polygon(loop)
     best, best_area = ids[0], np.inf
     for outer, i in zip(outers, ids, strict=True):
