@@ -5,8 +5,9 @@ curated surface of ``medialedit.core``.
   uses only earlier ones; core never imports Qt); ``lint-imports`` must keep them all. Nothing is skipped: a
   missing import-linter is a failure, not a skip.
 - No module over :data:`MAX_MODULE_LINES` lines and no function over :data:`MAX_FUNCTION_LINES`, found by
-  walking the AST of every module under ``medialedit/``. Docstrings do not count (the numpydoc sections that
-  the same issue asks for should not push code apart); code, comments and blank lines do.
+  walking the AST of every module under ``medialedit/``. A module counts its physical lines (``wc -l``: code,
+  docstrings, comments and blank lines alike). A function's docstring does not count (the numpydoc sections
+  that the same issue asks for should not push code apart); its code, comments and blank lines do.
 """
 
 from __future__ import annotations
@@ -47,7 +48,7 @@ def _docstring_lines(tree: ast.AST) -> set[int]:
 
 
 def measure(source: str, name: str) -> tuple[int, dict[str, int]]:
-    """(lines of the module, {qualified function name: lines}) for one module's source, docstrings left out.
+    """(physical lines of the module, {qualified function name: lines without its docstrings}) for one module.
 
     Parameters
     ----------
@@ -59,11 +60,12 @@ def measure(source: str, name: str) -> tuple[int, dict[str, int]]:
     Returns
     -------
     tuple
-        The module's line count and every function's (nested ones included), docstrings not counted.
+        The module's physical line count (docstrings included), and every function's (nested ones included),
+        docstrings not counted.
     """
     tree = ast.parse(source)
     doc = _docstring_lines(tree)
-    module_lines = len(source.splitlines()) - len(doc)
+    module_lines = len(source.splitlines())
     functions: dict[str, int] = {}
 
     def visit(node: ast.AST, prefix: str) -> None:
@@ -106,11 +108,12 @@ def _over(sizes: dict[str, int], limit: int, allowance: dict[str, int]) -> list[
     return problems
 
 
-def test_measure_counts_code_not_docstrings():
+def test_measure_counts_physical_module_lines_and_function_code():
     source = 'def f():\n    """Doc.\n\n    More.\n    """\n    x = 1\n\n    # note\n    return x\n'
     module_lines, functions = measure(source, "m.py")
     assert functions == {"m.py::f": 5}  # def, x = 1, blank, comment, return
-    assert module_lines == 5
+    assert module_lines == 9  # every physical line, the docstring's included (as wc -l counts)
+    assert measure('"""Module.\n\nMore.\n"""\n\nX = 1\n', "d.py")[0] == 6
     nested = "class A:\n    def g(self):\n        def h():\n            return 1\n        return h\n"
     assert measure(nested, "n.py")[1] == {"n.py::A.g": 4, "n.py::A.g.h": 2}
 

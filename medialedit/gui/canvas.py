@@ -2,8 +2,9 @@
 
 Wheel: zoom around the cursor. Middle button, or space + left button: pan. Rotate mode: hover shows the joint a
 click would pick and the fragment a drag would turn; click selects; press on the figure and drag turns the
-fragment (Shift snaps to 15 degrees, Escape cancels); release asks the window to apply the rotation. Draw mode:
-click adds a vertex, Backspace removes the last, Enter or a double click closes, Escape discards.
+fragment (Shift snaps to 15 degrees, Escape cancels); release asks the window to apply the rotation; Alt+drag
+bends the limb and Reach mode reaches (:mod:`medialedit.gui.chain_input`). Draw mode: click adds a vertex,
+Backspace removes the last, Enter or a double click closes, Escape discards.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from PySide6.QtWidgets import QGraphicsItem, QGraphicsPathItem, QGraphicsRectIte
 
 from medialedit.core.errors import MedialEditError
 from medialedit.gui import drawing
+from medialedit.gui.chain_input import ChainInput
 from medialedit.gui.image_layer import ImageLayer
 from medialedit.gui.layers import OUTLINE, CirclesLayer, OverlayLayer, SkeletonLayer, cosmetic
 from medialedit.gui.model import ViewerModel
@@ -76,6 +78,7 @@ class Canvas(ZoomView):
         self._space = False
         self._last: tuple[float, float] | None = None  # the cursor during a drag (image coordinates)
         self._stale: set[str] = set()  # hidden skeleton layers not rebuilt since the document or pruning changed
+        self.chain_input = ChainInput(self, DRAG_PIXELS)  # Alt+drag bends, Reach mode's clicks
 
         signals.document_changed.connect(self._on_document)
         signals.image_changed.connect(self._on_image)
@@ -182,7 +185,9 @@ class Canvas(ZoomView):
             event.accept()
             return
         self.setFocus()
-        if self.model.mode is Mode.DRAW:
+        if self.chain_input.press(x, y, pos, event.modifiers()):
+            pass
+        elif self.model.mode is Mode.DRAW:
             self.model.draft.add(x, y)
         else:
             self._pressed = (QPointF(x, y), QPointF(pos))
@@ -195,6 +200,8 @@ class Canvas(ZoomView):
         if self._panning is not None:
             self.pan_by(pos - self._panning)
             self._panning = pos
+            return
+        if self.chain_input.move(x, y, pos, event.modifiers()):
             return
         m = self.model
         if m.mode is Mode.DRAW:
@@ -264,6 +271,8 @@ class Canvas(ZoomView):
             self._panning = None
             self.viewport().unsetCursor()
             return
+        if event.button() == Qt.MouseButton.LeftButton and self.chain_input.release(x, y, event.modifiers()):
+            return
         if event.button() != Qt.MouseButton.LeftButton or self._pressed is None:
             return
         pressed, self._pressed = self._pressed, None
@@ -309,7 +318,9 @@ class Canvas(ZoomView):
     def keyPressEvent(self, event: QKeyEvent) -> None:
         key = event.key()
         m = self.model
-        if key == Qt.Key.Key_Shift and self._dragging and self._last is not None:
+        if self.chain_input.key(key, True):
+            pass
+        elif key == Qt.Key.Key_Shift and self._dragging and self._last is not None:
             self._redrag(snap=True)  # snap at once, without waiting for the mouse to move
         elif key == Qt.Key.Key_Space and not event.isAutoRepeat():
             self._space = True
@@ -339,6 +350,9 @@ class Canvas(ZoomView):
             pass
 
     def keyReleaseEvent(self, event: QKeyEvent) -> None:
+        if self.chain_input.key(event.key(), False):
+            event.accept()
+            return
         if event.key() == Qt.Key.Key_Shift and self._dragging and self._last is not None:
             self._redrag(snap=False)
             event.accept()

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from PySide6.QtGui import QUndoCommand
 
-from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.edit import Bend, EditDocument, Reach, Rotation
 from medialedit.gui.model import ViewerModel
 from medialedit.gui.pictures import Picture, Pictures
 
@@ -17,6 +17,16 @@ def rotation_text(rotation: Rotation, joint: tuple[float, float] | None = None) 
     x, y = joint if joint is not None else (rotation.x, rotation.y)
     angle = f"{rotation.angle:.1f}".removesuffix(".0")
     return f"Rotate {angle} deg at ({x:.0f}, {y:.0f})"
+
+
+def chain_text(op: Bend | Reach, joint: tuple[float, float] | None = None) -> str:
+    """The undo entry of a bend or a reach, e.g. ``Bend 90 deg over 18 links from (120, 88)`` or ``Reach to
+    (200, 40) from (120, 88)``."""
+    x, y = joint if joint is not None else ((op.x, op.y) if isinstance(op, Bend) else (op.x1, op.y1))
+    if isinstance(op, Bend):
+        angle = f"{op.angle:.1f}".removesuffix(".0")
+        return f"Bend {angle} deg over {op.links} links from ({x:.0f}, {y:.0f})"
+    return f"Reach to ({op.tx:.0f}, {op.ty:.0f}) from ({x:.0f}, {y:.0f})"
 
 
 class SwapCommand(QUndoCommand):

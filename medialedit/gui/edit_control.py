@@ -20,7 +20,7 @@ from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.errors import ImageError, MedialEditError
 from medialedit.core.raster import MaskError, MaskOptions
 from medialedit.gui.commands import SwapCommand, rotation_text
-from medialedit.gui.edits import Built, apply_rotation, build, render_picture
+from medialedit.gui.edits import Built, Operation, apply_rotation, build, render_picture
 from medialedit.gui.jobs import Job
 from medialedit.gui.pictures import Picture
 from medialedit.gui.state import Mode
@@ -52,36 +52,56 @@ class EditController:
     def apply_rotation(self, rotation: Rotation) -> None:
         """Apply a rotation (from a drag or the angle box) off the UI thread, then push it on the undo stack; the
         joint stays selected on the new figure."""
+        sel = self.model.selection
+        text = rotation_text(rotation, None if sel is None else sel.centre)
+        keep = None if sel is None else (lambda: self.model.picking.keep_after(sel, rotation))
+        self.apply_operation(rotation, text, "Rotation", keep=keep)
+
+    def apply_operation(self, op: Operation, text: str, what: str, keep: Callable[[], None] | None = None) -> None:
+        """Apply ``op`` (a rotation, a bend or a reach) off the UI thread as one undo entry named ``text``.
+
+        Parameters
+        ----------
+        op : Rotation, Bend or Reach
+            What to apply.
+        text : str
+            The undo entry's name and the status bar's.
+        what : str
+            What a failure's message names.
+        keep : callable, optional
+            Called once the new document shows (to select the joint again).
+        """
         w, doc = self.window, self.model.document
         if doc is None or w.busy:
             return
-        sel = self.model.selection
-        text = rotation_text(rotation, None if sel is None else sel.centre)
         self.model.picking.clear_hover()  # the skeleton is about to change; a released drag's preview stays
         job: Job | None = None
 
         def done(built: Built) -> None:
             ms = total_ms(job)
             if not built.changed:  # a turn by 0 degrees or a whole turn: the core records no step, nor do we
-                self.model.drag.cancel()
+                self._drop_previews()
                 w.notice(f"{text}: nothing to do (a turn by 0 degrees or a whole turn changes nothing)", 5000)
                 return
             command = SwapCommand(self.model, doc, built.document, text, image=built.image, rebuild_ms=ms,
                                   pictures=w.pictures)
             w.files.inherit(doc, built.document)
             w.undo_stack.push(command)
-            if sel is not None:
-                self.model.picking.keep_after(sel, rotation)
+            if keep is not None:
+                keep()
             w.notice(f"{text}: done in {ms:.0f} ms", 5000)
 
         def cancelled() -> None:
-            self.model.drag.cancel()
-            w.notice("Rotation cancelled: the figure is as it was", 5000)
+            self._drop_previews()
+            w.notice(f"{what} cancelled: the figure is as it was", 5000)
 
         w.notice(f"{text}...")
-        job = w.jobs.start(lambda report: apply_rotation(doc, rotation, progress=report), done,
-                           lambda err: w.failed(err, "Rotation"), title="Bending", progress=True,
-                           on_cancelled=cancelled)
+        job = w.jobs.start(lambda report: apply_rotation(doc, op, progress=report), done,
+                           lambda err: w.failed(err, what), title="Bending", progress=True, on_cancelled=cancelled)
+
+    def _drop_previews(self) -> None:
+        self.model.drag.cancel()
+        self.model.chain.cancel()
 
     def apply_angle(self, angle: float) -> None:
         """The panel's Apply: turn the selected joint's side by ``angle`` degrees."""

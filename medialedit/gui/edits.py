@@ -2,7 +2,7 @@
 
 Each runs on a pool thread and returns new documents; the document shown is only read. The UI thread then
 shows the result in its place (an undo entry swaps documents, see :mod:`medialedit.gui.commands`). This is the
-one path by which the editor applies a rotation: :func:`apply_rotation`.
+one path by which the editor applies a rotation, a bend or a reach: :func:`apply_rotation`.
 
 Every function takes an optional ``progress(fraction)`` callable, called between the stages (read, trace,
 skeleton, picture); the job's one raises when the user cancels, which stops the work there and drops it.
@@ -19,12 +19,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.edit import Bend, EditDocument, Reach, Rotation
 from medialedit.core.files import write_atomic
 from medialedit.core.raster import MaskOptions
 from medialedit.gui.pictures import Picture, make_picture
 
 Progress = Callable[[float], None]
+#: What the editor applies: one step of the history each.
+Operation = Rotation | Bend | Reach
 #: The share of a job's progress bar given to building the document when its picture is rendered too.
 BUILD_SHARE = 0.75
 
@@ -82,15 +84,18 @@ class TooBig:
 
 
 def apply_rotation(
-    document: EditDocument, rotation: Rotation, *, with_image: bool = True, progress: Progress | None = None
+    document: EditDocument, rotation: Operation, *, with_image: bool = True, progress: Progress | None = None
 ) -> Built:
     """``document`` with ``rotation`` applied, made on a snapshot (``document`` itself does not change).
+
+    A bend or a reach reuses the cut its drag made (kept on the document, see
+    :func:`~medialedit.core.edit.begin_bend`).
 
     Parameters
     ----------
     document : EditDocument
         The document shown.
-    rotation : Rotation
+    rotation : Rotation, Bend or Reach
         What to apply.
     with_image : bool
         Also render the new document's picture.
@@ -264,6 +269,6 @@ def probe_and_open(
 
 
 __all__ = [
-    "Built", "TooBig", "apply_rotation", "build", "image_size", "open_document", "probe_and_open",
+    "Built", "Operation", "TooBig", "apply_rotation", "build", "image_size", "open_document", "probe_and_open",
     "reduced_copy", "reduction_factor", "render_picture", "session_history",
 ]

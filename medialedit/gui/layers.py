@@ -246,6 +246,10 @@ class OverlayLayer(_Layer):
         if m.mode is Mode.DRAW:
             self._draw_polygon(painter)
             return
+        if m.chain.preview is not None:  # a bend or a reach in progress (imported here: it draws with this module)
+            from medialedit.gui.chain_layer import draw_chain
+
+            return draw_chain(self, painter)
         if m.preview is not None:
             self._draw_preview(painter)
         elif m.hover is not None and m.hover.cut is not None:

@@ -61,8 +61,10 @@ def make_actions(w: MainWindow) -> None:
     w.act_zoom_out = _action(w, "Zoom &Out", lambda: canvas.zoom(0.8), ["Ctrl+-"])
     w.act_rotate = _action(w, "&Rotate Mode", lambda: w.set_mode(Mode.ROTATE), ["R"], "Click a joint, drag to bend")
     w.act_draw = _action(w, "&Draw Mode", lambda: w.set_mode(Mode.DRAW), ["D"], "Click vertices, Enter closes")
+    w.act_reach = _action(w, "R&each Mode", lambda: w.set_mode(Mode.REACH), ["E"],
+                          "Click two joints of a limb, then move its end to a target")
     group = QActionGroup(w)
-    for act in (w.act_rotate, w.act_draw):
+    for act in (w.act_rotate, w.act_reach, w.act_draw):
         act.setCheckable(True)
         group.addAction(act)
     w.act_rotate.setChecked(True)
@@ -96,7 +98,8 @@ def _make_menus(w: MainWindow) -> None:
     file_menu.addSeparator()
     file_menu.addAction(w.act_quit)
     edit_menu = bar.addMenu("&Edit")
-    for act in (w.act_undo, w.act_redo, None, w.act_apply, None, w.act_rotate, w.act_draw, None, w.act_limit):
+    for act in (w.act_undo, w.act_redo, None, w.act_apply, None, w.act_rotate, w.act_reach, w.act_draw, None,
+                w.act_limit):
         edit_menu.addSeparator() if act is None else edit_menu.addAction(act)
     view_menu = bar.addMenu("&View")
     for act in (w.act_fit, w.act_actual, w.act_zoom_in, w.act_zoom_out, None, *w.layer_actions.values(), None):
@@ -120,6 +123,7 @@ def _make_toolbar(w: MainWindow) -> None:
         act.setIcon(style.standardIcon(pixmap))
         act.setIconText(short)
     w.act_rotate.setIconText("Rotate")
+    w.act_reach.setIconText("Reach")
     w.act_draw.setIconText("Draw")
     tools = w.addToolBar("Main")
     tools.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
@@ -133,6 +137,7 @@ def _make_toolbar(w: MainWindow) -> None:
         w.act_redo,
         None,
         w.act_rotate,
+        w.act_reach,
         w.act_draw,
         None,
         w.act_fit,

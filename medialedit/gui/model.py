@@ -7,7 +7,8 @@ made of small parts, each with its own state and methods:
 - :attr:`ViewerModel.view` (:class:`~medialedit.gui.state.ViewOptions`): layers, pruning threshold, shown edges;
 - :attr:`ViewerModel.picking` (:class:`~medialedit.gui.picking.Picking`): the selected joint and the hover;
 - :attr:`ViewerModel.drag` (:class:`~medialedit.gui.dragging.Dragging`): the live preview of a drag;
-- :attr:`ViewerModel.draft` (:class:`~medialedit.gui.draft.Draft`): the polygon being drawn.
+- :attr:`ViewerModel.draft` (:class:`~medialedit.gui.draft.Draft`): the polygon being drawn;
+- :attr:`ViewerModel.chain` (:class:`~medialedit.gui.chaining.Chaining`): a bend or reach in progress.
 
 Each part announces its changes through :attr:`ViewerModel.events` (:class:`~medialedit.gui.events.ModelEvents`);
 :class:`~medialedit.gui.signals.ModelSignals` turns them into Qt signals for the views. Every geometric
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 from medialedit.core.deform import Selection
 from medialedit.core.edit import EditDocument
+from medialedit.gui.chaining import Chaining
 from medialedit.gui.draft import Draft
 from medialedit.gui.dragging import Dragging, Preview
 from medialedit.gui.events import ModelEvents
@@ -36,6 +38,7 @@ class ViewerModel:
         self.picking = Picking(self)
         self.drag = Dragging(self)
         self.draft = Draft(self)
+        self.chain = Chaining(self)
 
     # the state most views read, for short
     @property
@@ -59,10 +62,11 @@ class ViewerModel:
         return self.drag.preview
 
     def set_mode(self, mode: Mode) -> None:
-        """Switch between rotating and drawing; drops a half-drawn polygon and any drag."""
+        """Switch between rotating, reaching and drawing; drops a half-drawn polygon and any drag."""
         if mode is self.mode:
             return
         self.drag.cancel()
+        self.chain.cancel()
         self.draft.discard()
         self.mode = mode
         self.picking.clear_hover()

@@ -1,5 +1,5 @@
-"""The side panel: layers, pruning threshold, binarization, the numeric angle for the selected joint, and
-information about the figure."""
+"""The side panel: layers, pruning threshold, binarization, the numeric angle for the selected joint, the
+numbers of a bend or a reach (:mod:`medialedit.gui.chain_panel`), and information about the figure."""
 
 from __future__ import annotations
 
@@ -18,6 +18,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from medialedit.gui.chain_panel import ChainBox
 from medialedit.gui.model import ViewerModel
 from medialedit.gui.signals import ModelSignals
 from medialedit.gui.state import LAYER_TITLES, LAYERS
@@ -46,7 +47,8 @@ class Panel(QWidget):
         super().__init__(parent)
         self.model = model
         layout = QVBoxLayout(self)
-        for box in (self._layers_box(), self._pruning_box(), self._rotation_box(), self._info_box()):
+        self.chain_box = ChainBox(model, signals)  # Bend / Reach
+        for box in (self._layers_box(), self._pruning_box(), self._rotation_box(), self.chain_box, self._info_box()):
             layout.addWidget(box)
         self.mask_box = self._mask_box()
         layout.addWidget(self.mask_box)

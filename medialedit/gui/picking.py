@@ -149,15 +149,17 @@ class Picking:
         if self.selection is not None:
             self.selection = dataclasses.replace(self.selection, shown=self._model.view.shown())
 
-    def keep_after(self, selection: Selection, rotation: Rotation) -> None:
-        """After ``rotation`` was applied with ``selection`` made on the previous skeleton: select the same joint
-        (its centre does not move) and side (its target turned with it) on the document shown, if the core
-        finds it there; otherwise nothing stays selected."""
+    def keep_after(self, selection: Selection, rotation: Rotation | float) -> None:
+        """After ``rotation`` (or a turn by that many degrees at the joint, e.g. a bend's first) was applied with
+        ``selection`` made on the previous skeleton: select the same joint (its centre does not move) and side
+        (its target turned with it) on the document shown, if the core finds it there; otherwise nothing stays
+        selected."""
         document = self._model.doc.document
         if document is None:
             return
         centre = selection.centre
-        target = rotate_points([selection.target], centre, rotation.angle)[0]
+        angle = float(rotation) if isinstance(rotation, int | float) else rotation.angle
+        target = rotate_points([selection.target], centre, angle)[0]
         try:
             sel = pick(document.skeleton, centre, target=(float(target[0]), float(target[1])),
                        shown=self._model.view.shown())
@@ -177,7 +179,7 @@ class Picking:
         nothing is selected)."""
         m = self._model
         document = m.doc.document
-        if document is None or m.doc.busy or m.mode is not Mode.ROTATE or m.drag.preview is not None:
+        if document is None or m.doc.busy or m.mode is Mode.DRAW or m.drag.preview is not None or m.chain.preview:
             return self.hover
         seen = hover(document.skeleton, document.figure, (x, y), tolerance=tolerance, selection=self.selection,
                      shown=m.view.shown())

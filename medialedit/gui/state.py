@@ -40,6 +40,7 @@ class Mode(Enum):
 
     ROTATE = "rotate"
     DRAW = "draw"
+    REACH = "reach"
 
 
 class DocumentState:
@@ -78,6 +79,7 @@ class DocumentState:
             self.rebuild_ms = rebuild_ms
         m.picking.forget()
         m.drag.forget()
+        m.chain.forget()
         m.view.update_prune()
         m.events.document_changed.emit()
         if new_image:

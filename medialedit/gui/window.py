@@ -31,6 +31,7 @@ from PySide6.QtWidgets import (
 
 from medialedit.core.errors import MedialEditError
 from medialedit.gui.canvas import Canvas
+from medialedit.gui.chain_control import ChainController
 from medialedit.gui.edit_control import EditController, Renderer
 from medialedit.gui.file_control import APP_NAME, FileController
 from medialedit.gui.jobs import JobRunner
@@ -44,9 +45,10 @@ from medialedit.gui.state import Mode
 HELP = (
     "Rotate mode: hover near the skeleton to see the joint a click picks; click to select it. "
     "Then press on the figure and drag: the fragment beyond the joint turns (Shift snaps to 15 degrees, "
-    "Escape cancels); release to apply.\n\nDraw mode: click vertices, Backspace removes the last, "
-    "Enter or a double click closes, Escape discards.\n\nWheel zooms, middle button or space + drag pans, "
-    "Ctrl+0 fits, Ctrl+1 shows 100 %. Alt+1 to Alt+5 toggle the layers."
+    "Escape cancels); release to apply. Alt+drag bends the limb smoothly from the joint up to the press.\n\n"
+    "Reach mode (E): click a shoulder, then an elbow; the limb's end follows the mouse, a click applies.\n\n"
+    "Draw mode: click vertices, Backspace removes the last, Enter or a double click closes, Escape discards.\n\n"
+    "Wheel zooms, middle button or space + drag pans, Ctrl+0 fits, Ctrl+1 shows 100 %. Alt+1 to Alt+5 toggle layers."
 )
 #: How long (seconds) a job runs before its progress bar and Cancel button show.
 PROGRESS_AFTER = 0.5
@@ -56,8 +58,11 @@ HINTS = {
     "start": "Open an image (Ctrl+O) or draw a polygon (Ctrl+N) to begin",
     "draw": "Draw: click to add vertices, Backspace removes the last, Enter or double click closes, Escape discards",
     "pick": "Rotate: click near the skeleton to pick a joint, or press on the figure and drag",
-    "bend": "Drag the figure to bend it at the joint (Shift snaps to 15 deg, Escape cancels); click elsewhere to "
-    "pick another joint",
+    "bend": "Drag the figure to bend it at the joint (Shift snaps to 15 deg, Escape cancels), Alt+drag to bend "
+    "the limb up to the press; click elsewhere to pick another joint",
+    "reach-first": "Reach: click the first joint of the limb (the shoulder)",
+    "reach-second": "Reach: click the second joint further along the limb (the elbow); Escape starts again",
+    "reach-target": "Reach: move the mouse to place the limb's end, click to apply; Escape starts again",
 }
 
 
@@ -78,6 +83,7 @@ class MainWindow(QMainWindow):
         self._make_dock()
         self.files = FileController(self)
         self.edits = EditController(self)
+        self.chains = ChainController(self)
         self.renderer = Renderer(self)
         make_actions(self)
         self._make_status_bar()
@@ -207,9 +213,9 @@ class MainWindow(QMainWindow):
         self.files.open_path(path, confirm=confirm)
 
     def set_mode(self, mode: Mode) -> None:
-        """Rotate or draw mode."""
+        """Rotate, reach or draw mode."""
         self.model.set_mode(mode)
-        (self.act_rotate if mode is Mode.ROTATE else self.act_draw).setChecked(True)
+        {Mode.ROTATE: self.act_rotate, Mode.DRAW: self.act_draw, Mode.REACH: self.act_reach}[mode].setChecked(True)
         self.statusBar().clearMessage()  # the mode's hint shows, for as long as the mode lasts
         self.show_hint()
 
@@ -220,6 +226,8 @@ class MainWindow(QMainWindow):
             return HINTS["draw"]
         if m.document is None:
             return HINTS["start"]
+        if m.mode is Mode.REACH:
+            return HINTS[f"reach-{m.chain.stage}"]
         return HINTS["bend"] if m.selection is not None else HINTS["pick"]
 
     def show_hint(self) -> None:

@@ -101,7 +101,7 @@ def _write(tmp_path):
         (_joint, SkeletonError, "deform"),
         (_deformation, DeformationError, "deform"),
         (_session, SessionError, "edit"),
-        (_write, MedialEditError, "files.py"),
+        (_write, MedialEditError, "files"),
     ],
     ids=lambda v: getattr(v, "__name__", str(v)),
 )

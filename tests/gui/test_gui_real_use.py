@@ -17,7 +17,7 @@ from PySide6.QtGui import QImage, QStatusTipEvent
 from PySide6.QtWidgets import QApplication, QFileDialog, QMessageBox
 
 from medialedit.core.deform import resolve_joint
-from medialedit.core.deform.pick import point_is_shown
+from medialedit.core.deform.shown import point_is_shown
 from medialedit.core.edit import EditDocument, Rotation
 from medialedit.gui import edits as edits_module
 from medialedit.gui.app import REPO_EXAMPLES

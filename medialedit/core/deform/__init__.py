@@ -11,6 +11,7 @@ and reaching with two joints (:func:`cut_reach`, :class:`ReachCut`, :func:`two_l
 from medialedit.core.deform.bend import MAX_BEND, MIN_LINKS, BendCut, bend_links, bend_weights, cut_bend
 from medialedit.core.deform.chain import ChainCut, ChainPose, cut_chain
 from medialedit.core.deform.cut import DISK_CHORD_ERROR, Cut, cut_fragment, rotate_fragment, split_at
+from medialedit.core.deform.fragment import fragment_segments, rest_arc_degrees
 from medialedit.core.deform.hover import Hovered, hover
 from medialedit.core.deform.joint import (
     MIN_JOINT_RADIUS,
@@ -19,9 +20,7 @@ from medialedit.core.deform.joint import (
     check_angle,
     check_finite,
     choose_side,
-    fragment_segments,
     resolve_joint,
-    rest_arc_degrees,
     snap_joint,
 )
 from medialedit.core.deform.pick import Selection, pick

@@ -24,6 +24,7 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
+from medialedit.core.deform.fragment import tangent_direction
 from medialedit.core.deform.joint import (
     MIN_JOINT_RADIUS,
     Joint,
@@ -31,7 +32,6 @@ from medialedit.core.deform.joint import (
     check_finite,
     corner_message,
     loop_message,
-    tangent_direction,
 )
 from medialedit.core.deform.thinning import thinned
 from medialedit.core.errors import DeformationError

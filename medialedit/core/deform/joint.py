@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from medialedit.core.deform.fragment import fragment_segments, rest_arc_degrees, tangent_direction
+from medialedit.core.deform.fragment import fragment_segments, rest_arc_degrees
 from medialedit.core.errors import DeformationError, SkeletonError
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint
 from medialedit.core.shape import point_segment_distance
@@ -284,10 +284,7 @@ __all__ = [
     "check_finite",
     "choose_side",
     "corner_message",
-    "fragment_segments",
     "loop_message",
     "resolve_joint",
-    "rest_arc_degrees",
     "snap_joint",
-    "tangent_direction",
 ]

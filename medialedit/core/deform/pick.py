@@ -352,4 +352,4 @@ def _smallest(skeleton: Skeleton, point: SkeletonPoint, sides: tuple[Side, ...],
     return int(np.argmin(sizes))
 
 
-__all__ = ["DEFAULT_SNAP", "Selection", "pick", "point_is_shown"]
+__all__ = ["DEFAULT_SNAP", "Selection", "pick",]

@@ -23,7 +23,8 @@ from numpy.typing import ArrayLike
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.deform.chain import ChainCut, ChainPose, cut_chain
-from medialedit.core.deform.joint import check_finite, fragment_segments, resolve_joint
+from medialedit.core.deform.fragment import fragment_segments
+from medialedit.core.deform.joint import check_finite, resolve_joint
 from medialedit.core.deform.stretch import NODE_CLEARANCE, find_stretch, snap_end, stretch_joint
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial import Skeleton

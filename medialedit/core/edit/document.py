@@ -21,9 +21,10 @@ from shapely.errors import GEOSException
 
 from medialedit.core.deform import Cut, check_angle, cut_fragment, resolve_joint
 from medialedit.core.edit import session as _session
+from medialedit.core.edit.canvas import CANVAS_MARGIN, MIN_CANVAS, drawn_canvas
 from medialedit.core.edit.history import Rotation, SkeletonCell, SkeletonKeeper, Step, rotation_step, undoing_step
 from medialedit.core.edit.operations import Bend, Reach
-from medialedit.core.edit.session import CANVAS_MARGIN, MIN_CANVAS, SESSION_FORMAT, SESSION_VERSION, drawn_canvas
+from medialedit.core.edit.session import SESSION_FORMAT, SESSION_VERSION
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial import Skeleton, build_skeleton
 from medialedit.core.shape import Figure, figure_from_points, wrap_angle

@@ -2,7 +2,7 @@
 
 A session file is read only when it is a regular file (checked with ``os.stat`` before it is opened, so that a
 FIFO cannot block) of at most :data:`MAX_SESSION_BYTES`; its JSON may not nest deeper than Python parses nor
-hold numbers of more digits than Python converts. A drawn polygon's canvas has the images' pixel limit. The
+hold numbers of more digits than Python converts. The
 source image is found beside the session or at its absolute path, and checked by its SHA-256. The document's
 session methods (:meth:`~medialedit.core.edit.document.EditDocument.session_dict`, ``save_session``,
 ``load_session``) are made of the functions here.
@@ -13,14 +13,13 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import math
 import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from medialedit.core.edit.history import Rotation
 from medialedit.core.edit.operations import operation_from_dict
-from medialedit.core.errors import DeformationError, MedialEditError, SessionError, shorten
+from medialedit.core.errors import MedialEditError, SessionError, shorten
 from medialedit.core.files import check_regular_file, write_text_atomic
 
 if TYPE_CHECKING:
@@ -30,9 +29,6 @@ if TYPE_CHECKING:
 #: Format name and the newest session format version this code reads and writes.
 SESSION_FORMAT = "medialedit-session"
 SESSION_VERSION = 1
-#: Smallest canvas (px) given to a drawn polygon without an image, and its margin around the polygon.
-MIN_CANVAS = 256
-CANVAS_MARGIN = 32
 
 #: The largest session file read, in bytes (64 MiB).
 MAX_SESSION_BYTES = 64 * 1024 * 1024
@@ -79,66 +75,6 @@ def read_session_json(name: str) -> Any:
         raise SessionError(f"session {name} is nested too deeply to be a session") from None
     except ValueError:  # a number of more digits than Python converts to int
         raise SessionError(f"session {name} holds a number with too many digits") from None
-
-
-def check_canvas(w: int, h: int, max_pixels: int | None) -> None:
-    """Refuse a canvas above the pixel limit, before anything is allocated.
-
-    Parameters
-    ----------
-    w, h : int
-        The canvas size in pixels.
-    max_pixels : int or None
-        The limit on w x h; None: the images' limit, :data:`~medialedit.core.raster.image.MAX_PIXELS`.
-
-    Raises
-    ------
-    DeformationError
-        When w x h is above the limit (huge sizes are not echoed in full).
-    """
-    from medialedit.core.raster.image import MAX_PIXELS
-
-    limit = MAX_PIXELS if max_pixels is None else int(max_pixels)
-    if w * h > limit:
-        raise DeformationError(
-            f"a canvas of {shorten(w)} x {shorten(h)} pixels is above the limit of {limit:,} pixels"
-        )
-
-
-def drawn_canvas(figure: Any, size: tuple[int, int] | None, max_pixels: int | None) -> tuple[int, int]:
-    """The canvas of a drawn polygon: the size given, or one around the figure; checked.
-
-    Parameters
-    ----------
-    figure : Figure
-        The drawn figure.
-    size : (int, int) or None
-        The canvas (width, height); None: the figure's extent plus :data:`CANVAS_MARGIN`, at least
-        :data:`MIN_CANVAS` px a side.
-    max_pixels : int or None
-        The limit on width x height (see :func:`check_canvas`).
-
-    Returns
-    -------
-    (int, int)
-        The canvas (width, height).
-
-    Raises
-    ------
-    DeformationError
-        For a size that is not positive, or above the pixel limit.
-    """
-    if size is None:
-        _, _, maxx, maxy = figure.bounds
-        size = (
-            max(MIN_CANVAS, math.ceil(max(maxx, 0.0)) + CANVAS_MARGIN),
-            max(MIN_CANVAS, math.ceil(max(maxy, 0.0)) + CANVAS_MARGIN),
-        )
-    w, h = (int(v) for v in size)
-    if w < 1 or h < 1:
-        raise DeformationError(f"the canvas size must be positive, got {shorten(w)} x {shorten(h)}")
-    check_canvas(w, h, max_pixels)
-    return w, h
 
 
 def sha256_of_file(path: str | os.PathLike[str]) -> str:

@@ -20,6 +20,10 @@ if TYPE_CHECKING:
 
 #: Nodes a walk visits depth-first before it switches to one connected-components pass.
 WALK_DEPTH_FIRST = 48
+# Joints whose component labels a skeleton keeps (the skeleton is immutable, so they never go stale).
+_CACHED_NODES = 16
+# Walks a skeleton keeps.
+_CACHED_WALKS = 256
 
 
 def reached_nodes(sk: Skeleton, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool]:
@@ -68,6 +72,18 @@ def walk_fragment(sk: Skeleton, point: SkeletonPoint, side: Side) -> Walk:
     ValueError
         When a point inside an edge is given a side along another edge.
     """
+    # the same walk is asked for again and again (side choice, cut, pick, refusal); the skeleton is immutable
+    cache = sk.__dict__.setdefault("_walks", {})
+    key = (point.node, point.edge, point.x, point.y, int(side.edge), int(side.towards), bool(side.forward))
+    found = cache.get(key)
+    if found is None:
+        if len(cache) >= _CACHED_WALKS:
+            cache.clear()
+        found = cache[key] = _walk(sk, point, side)
+    return found
+
+
+def _walk(sk: Skeleton, point: SkeletonPoint, side: Side) -> Walk:
     e = int(side.edge)
     u, v = (int(k) for k in sk.edge_nodes[e])
     far = int(side.towards)
@@ -120,15 +136,28 @@ def _depth_first(sk: Skeleton, e: int, far: int, blocked: int) -> tuple[np.ndarr
                     return None
     return seen, returned
 
+def _labels_without(sk: Skeleton, blocked: int, off: np.ndarray) -> np.ndarray:
+    """Component labels of the nodes once ``blocked``'s edges are gone; cached per skeleton and node, since
+    every side of a joint (and every question asked about it) needs the same labels."""
+    cache = sk.__dict__.setdefault("_labels_without", {})
+    labels = cache.get(blocked)
+    if labels is None:
+        en, n = sk.edge_nodes, sk.n_nodes
+        graph = coo_matrix((np.ones(int(off.sum())), (en[off, 0], en[off, 1])), shape=(n, n))
+        labels = connected_components(graph, directed=False)[1]
+        if len(cache) >= _CACHED_NODES:
+            cache.clear()
+        cache[blocked] = labels
+    return labels
+
+
 def _components(sk: Skeleton, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool]:
     """The same as :func:`_depth_first`, at any size: the nodes reached are the connected component of
     ``far`` once the blocked node's edges are gone, and the walk comes back when an edge other than ``e``
     joins one of them to the blocked node."""
     en = sk.edge_nodes
     off = (en[:, 0] != blocked) & (en[:, 1] != blocked)
-    n = sk.n_nodes
-    graph = coo_matrix((np.ones(int(off.sum())), (en[off, 0], en[off, 1])), shape=(n, n))
-    labels = connected_components(graph, directed=False)[1]
+    labels = _labels_without(sk, blocked, off)
     seen = labels == labels[far]
     back = (seen[en[:, 0]] | seen[en[:, 1]]) & ~off
     back[e] = False

@@ -15,7 +15,20 @@ from medialedit.core.raster.pixels import NativePixels, native_pixels
 
 
 def base_pixels(document, antialias: bool = False) -> NativePixels:
-    """The picture before any rotation, in the source's terms (a drawn figure: black on a white canvas)."""
+    """The picture before any rotation, in the source's terms (a drawn figure: black on a white canvas).
+
+    Parameters
+    ----------
+    document : EditDocument
+        The document; the result is cached in its render cache.
+    antialias : bool, default False
+        For a drawn figure, grey the outline by the figure's coverage of each pixel.
+
+    Returns
+    -------
+    NativePixels
+        The source's native pixels, or the drawn figure as "L" pixels.
+    """
     key = f"native:{bool(antialias) and document.source is None}"
     cache = document.render_cache
     if key not in cache:
@@ -32,8 +45,26 @@ def base_pixels(document, antialias: bool = False) -> NativePixels:
 
 
 def source_kind(document, native: NativePixels) -> tuple[str, np.ndarray | None, np.ndarray | None]:
-    """('binary', figure value, background value) for a two-valued source (or a drawn one), else
-    ('colour', None, None); cached on the document."""
+    """('binary', figure value, background value) for a two-valued or drawn source, else ('colour', None, None).
+
+    The answer is cached on the document.
+
+    Parameters
+    ----------
+    document : EditDocument
+        The document (its source, mask and render cache).
+    native : NativePixels
+        The picture before any rotation (:func:`base_pixels`).
+
+    Returns
+    -------
+    kind : str
+        'binary' or 'colour'.
+    figure_value : ndarray or None
+        The figure's value (one per channel) of a binary picture.
+    background_value : ndarray or None
+        The background's value of a binary picture.
+    """
     cache = document.render_cache
     if "kind" not in cache:
         cache["kind"] = _find_kind(document, native)

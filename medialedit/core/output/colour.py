@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from shapely.geometry.base import BaseGeometry
 
+from medialedit.core.output.box import GROW, Box, grow, nonzero
 from medialedit.core.output.fill import (
     fill_colour,
     native_alpha,
@@ -30,7 +31,7 @@ from medialedit.core.output.fill import (
 )
 from medialedit.core.output.mapping import Fraction, map_region
 from medialedit.core.output.motion import Motion
-from medialedit.core.output.region import GROW, Box, coverage, grow, nonzero
+from medialedit.core.output.region import coverage
 from medialedit.core.raster.matte import estimate_matte
 from medialedit.core.raster.pixels import NativePixels
 
@@ -224,11 +225,13 @@ def colour_patch(
     size = document.size
     outer = box.grow(SAMPLE_MARGIN, size)
     index, src, rest = map_region(motions, box, region, fraction)
-    touched = np.zeros(h * w, dtype=bool)
+    touched: np.ndarray = np.zeros(h * w, dtype=bool)
     touched[index] = True
     touched = touched.reshape(h, w)
     wide = outer.grow(GROW, size)
-    hole = grow(np.asarray(document.mask[wide.slices], dtype=bool), GROW)
+    mask = document.mask
+    assert mask is not None  # a colour picture has a source, hence a mask (see base.source_kind)
+    hole = grow(np.asarray(mask[wide.slices], dtype=bool), GROW)
     hole = hole[outer.y0 - wide.y0 : outer.y1 - wide.y0, outer.x0 - wide.x0 : outer.x1 - wide.x0]
     window = _Window.of(native, outer)
     fill = _background(document, native, window, hole, background)

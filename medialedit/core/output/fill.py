@@ -18,14 +18,48 @@ BACKGROUNDS = ("auto", "border", "inpaint")
 
 
 def check_background(background: str) -> str:
-    """``background`` if known; raises :class:`MedialEditError` otherwise."""
+    """``background`` if it is a known fill; raises :class:`MedialEditError` otherwise.
+
+    Parameters
+    ----------
+    background : str
+        The fill asked for: one of :data:`BACKGROUNDS`.
+
+    Returns
+    -------
+    str
+        ``background`` itself.
+
+    Raises
+    ------
+    MedialEditError
+        When ``background`` is not one of :data:`BACKGROUNDS`.
+    """
     if background not in BACKGROUNDS:
         raise MedialEditError(f"unknown background fill {background!r}: use 'auto', 'border' or 'inpaint'")
     return background
 
 
 def resolve_background(document, background: str) -> str:
-    """'border' or 'inpaint': what ``background`` means for ``document`` ('auto' looks at the border)."""
+    """'border' or 'inpaint': what ``background`` means for ``document`` ('auto' looks at the border).
+
+    Parameters
+    ----------
+    document : EditDocument
+        The document (its source, and its render cache where the border's verdict is kept).
+    background : str
+        'auto', 'border' or 'inpaint'.
+
+    Returns
+    -------
+    str
+        'border' or 'inpaint'.
+
+    Raises
+    ------
+    MedialEditError
+        When ``background`` is not one of :data:`BACKGROUNDS`.
+    """
     check_background(background)
     if background != "auto":
         return background
@@ -36,7 +70,20 @@ def resolve_background(document, background: str) -> str:
 
 
 def fill_colour(document, native: np.ndarray) -> np.ndarray:
-    """The border's median colour of the native pixels (C,) float64 (premultiplied when there is alpha)."""
+    """The border's median colour of the native pixels (premultiplied when there is alpha), cached.
+
+    Parameters
+    ----------
+    document : EditDocument
+        The document whose render cache keeps the colour.
+    native : ndarray (H, W) or (H, W, C)
+        The source's native pixels.
+
+    Returns
+    -------
+    (C,) ndarray
+        The fill colour, one value per channel.
+    """
     cache = document.render_cache
     if "fill_colour" not in cache:
         c = np.atleast_1d(np.round(border_colour(native)))
@@ -45,14 +92,40 @@ def fill_colour(document, native: np.ndarray) -> np.ndarray:
 
 
 def native_alpha(native: np.ndarray) -> int | None:
-    """The index of the alpha channel of native pixels ((H, W, 2) or (H, W, 4)), or None."""
+    """The index of the alpha channel of native pixels ((H, W, 2) or (H, W, 4)), or None.
+
+    Parameters
+    ----------
+    native : ndarray
+        Native pixels, (H, W) or (H, W, C).
+
+    Returns
+    -------
+    int or None
+        The last channel's index for LA and RGBA pixels, else None.
+    """
     if native.ndim == 3 and native.shape[2] in (2, 4):
         return native.shape[2] - 1
     return None
 
 
 def premultiply(pixels: np.ndarray, alpha_index: int | None, full: float = 255.0) -> np.ndarray:
-    """(h, w, C) float32 with the colour channels multiplied by alpha / full (unchanged without alpha)."""
+    """(h, w, C) float32 with the colour channels multiplied by alpha / full (unchanged without alpha).
+
+    Parameters
+    ----------
+    pixels : (h, w, C) float32 ndarray
+        The pixels, straight (not premultiplied).
+    alpha_index : int or None
+        The alpha channel's index (the channels before it are colour), or None for no alpha.
+    full : float, default 255.0
+        The value of full opacity.
+
+    Returns
+    -------
+    (h, w, C) float32 ndarray
+        A premultiplied copy, or ``pixels`` itself without alpha.
+    """
     if alpha_index is None:
         return pixels
     out = pixels.copy()
@@ -62,7 +135,22 @@ def premultiply(pixels: np.ndarray, alpha_index: int | None, full: float = 255.0
 
 
 def unpremultiply(pixels: np.ndarray, alpha_index: int | None, full: float = 255.0) -> np.ndarray:
-    """The inverse of :func:`premultiply` (colour 0 where alpha is 0)."""
+    """The inverse of :func:`premultiply` (colour 0 where alpha is 0).
+
+    Parameters
+    ----------
+    pixels : (h, w, C) float32 ndarray
+        Premultiplied pixels.
+    alpha_index : int or None
+        The alpha channel's index (the channels before it are colour), or None for no alpha.
+    full : float, default 255.0
+        The value of full opacity.
+
+    Returns
+    -------
+    (h, w, C) float32 ndarray
+        A straight copy, or ``pixels`` itself without alpha.
+    """
     if alpha_index is None:
         return pixels
     out = pixels.copy()
@@ -78,7 +166,24 @@ def pull_push(pixels: np.ndarray, known: np.ndarray) -> np.ndarray:
 
     Each level halves the size, averaging the known pixels of each 2 x 2 block (weights in [0, 1]); going back
     up, a pixel takes its own average where its weight is full and blends in the coarser level's value where it
-    is not. Raises :class:`MedialEditError` when nothing is known.
+    is not.
+
+    Parameters
+    ----------
+    pixels : (h, w, C) float32 ndarray
+        The pixels; only the known ones are read.
+    known : (h, w) bool ndarray
+        The pixels to keep and to fill from.
+
+    Returns
+    -------
+    (h, w, C) float32 ndarray
+        A copy of ``pixels`` with the unknown ones filled.
+
+    Raises
+    ------
+    MedialEditError
+        When no pixel is known.
     """
     if not known.any():
         raise MedialEditError("nothing to inpaint from: no known background pixel around the object")
@@ -110,8 +215,30 @@ def _halve(a: np.ndarray) -> np.ndarray:
 def background_crop(
     document, native_crop: np.ndarray, hole: np.ndarray, background: str, colour: np.ndarray, full: float
 ) -> np.ndarray:
-    """The background of a window: ``native_crop`` (h, w, C) float32 premultiplied, with ``hole`` (h, w) filled
-    by the border colour or inpainted from the rest of the window."""
+    """The background of a window: ``native_crop`` with ``hole`` filled by the border colour or inpainted.
+
+    Inpainting fills from the rest of the window; a window that is all hole takes the border colour.
+
+    Parameters
+    ----------
+    document : EditDocument
+        The document (for what 'auto' means, see :func:`resolve_background`).
+    native_crop : (h, w, C) float32 ndarray
+        The window's native pixels, premultiplied.
+    hole : (h, w) bool ndarray
+        The pixels to fill.
+    background : str
+        'auto', 'border' or 'inpaint'.
+    colour : (C,) ndarray
+        The border colour (:func:`fill_colour`).
+    full : float
+        The value of full opacity (the inpainted values are clipped to [0, full]).
+
+    Returns
+    -------
+    (h, w, C) float32 ndarray
+        The window's background (a new array).
+    """
     out = native_crop.copy()
     if not hole.any():
         return out

@@ -1,6 +1,6 @@
 """Where each pixel of the edited picture comes from: the rotations mapped back, last first.
 
-A pixel in a rotation's turned part (or within :data:`~medialedit.core.output.region.GROW` px outside it, its
+A pixel in a rotation's turned part (or within :data:`~medialedit.core.output.box.GROW` px outside it, its
 soft edge) turns back by the whole angle; in the joint disk by a fraction of it (:func:`disk_fraction`), so the
 texture bends through the joint instead of tearing; elsewhere it stays. :func:`map_region` maps the changed
 region of a box: for one rotation on whole rasters of the box (the pieces tell the turned pixels apart, and only
@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from medialedit.core.output.box import GROW, Box, fill_polygons, grow
 from medialedit.core.output.motion import Motion
-from medialedit.core.output.region import GROW, Box, fill_polygons, grow
 
 TWO_PI = 2.0 * math.pi
 #: The law of the disk: the fraction of the turn (0..1) at angles, given the rest's and the moving part's arcs.
@@ -70,8 +70,19 @@ def _turns(a: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Grids:
-    """One motion's pieces rasterized in a box (its after-coordinates): the turned part, its soft edge outside
-    the figure, and the rest."""
+    """One motion's pieces rasterized in a box (its after-coordinates): the turned part, its edge, the rest.
+
+    Parameters
+    ----------
+    moved : (h, w) bool ndarray
+        The turned part's pixels.
+    edge : (h, w) bool ndarray
+        Its soft edge: within :data:`GROW` px of it, outside it and outside the rest.
+    rest : (h, w) bool ndarray
+        The rest's pixels.
+    box : Box
+        The window the rasters cover.
+    """
 
     moved: np.ndarray
     edge: np.ndarray
@@ -80,12 +91,37 @@ class Grids:
 
     @classmethod
     def of(cls, m: Motion, box: Box) -> Grids:
+        """The pieces of ``m`` rasterized in ``box``.
+
+        Parameters
+        ----------
+        m : Motion
+            The motion.
+        box : Box
+            The window.
+
+        Returns
+        -------
+        Grids
+            The motion's rasters.
+        """
         moved = np.asarray(fill_polygons(m.moved, box))
         rest = np.asarray(fill_polygons(m.rest, box))
         return cls(moved, grow(moved, GROW) & ~moved & ~rest, rest, box)
 
     def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(moved, edge, rest) of points (M, 2), looked up at their nearest pixels (False outside the box)."""
+        """(moved, edge, rest) of points (M, 2), looked up at their nearest pixels (False outside the box).
+
+        Parameters
+        ----------
+        pts : (M, 2) ndarray
+            The points (x, y), in image pixels.
+
+        Returns
+        -------
+        moved, edge, rest : (M,) bool ndarrays
+            Whether each point lies in the turned part, its soft edge, the rest.
+        """
         box = self.box
         ix = np.rint(pts[:, 0]).astype(np.intp) - box.x0
         iy = np.rint(pts[:, 1]).astype(np.intp) - box.y0
@@ -96,13 +132,29 @@ class Grids:
 
 @dataclass(frozen=True)
 class ExactPieces:
-    """One motion's pieces tested exactly at points (for a few points in a large box: no rasters)."""
+    """One motion's pieces tested exactly at points (for a few points in a large box: no rasters).
+
+    Parameters
+    ----------
+    motion : Motion
+        The motion whose pieces are tested.
+    """
 
     motion: Motion
 
     def at(self, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(moved, edge, rest) of points (M, 2): in the closed turned part, within :data:`GROW` px outside it
-        and not in the rest, in the closed rest."""
+        """(moved, edge, rest) of points (M, 2), tested exactly.
+
+        Parameters
+        ----------
+        pts : (M, 2) ndarray
+            The points (x, y), in image pixels.
+
+        Returns
+        -------
+        moved, edge, rest : (M,) bool ndarrays
+            In the closed turned part; within :data:`GROW` px outside it and not in the rest; in the closed rest.
+        """
         m = self.motion
         x, y = pts[:, 0], pts[:, 1]
         moved = shapely.intersects_xy(m.moved, x, y)
@@ -117,10 +169,28 @@ class ExactPieces:
 def map_back_grid(
     pts: np.ndarray, motions: list[Motion], grids: list, *, source_points: bool = True, fraction: Fraction | None = None
 ):
-    """Map points (M, 2) of the picture back to the source through ``motions`` (pieces looked up in ``grids``,
-    one :class:`Grids` or :class:`ExactPieces` a motion): (source points (M, 2), touched (M,) bool: some rotation
-    moved it). Without ``source_points`` only ``touched`` is exact (the first motion's turn is not done).
-    ``fraction``: the disk's law (default :func:`disk_fraction`)."""
+    """Map points of the picture back to the source through ``motions``, their pieces looked up in ``grids``.
+
+    Parameters
+    ----------
+    pts : (M, 2) ndarray
+        Points (x, y) of the edited picture.
+    motions : list of Motion
+        The rotations, in the order they were applied.
+    grids : list of Grids or ExactPieces
+        One a motion: where its pieces are looked up.
+    source_points : bool, default True
+        Compute the source points; without, only ``touched`` is exact (the first motion's turn is not done).
+    fraction : callable, optional
+        The disk's law (default :func:`disk_fraction`).
+
+    Returns
+    -------
+    source : (M, 2) ndarray
+        Where each point came from in the source.
+    touched : (M,) bool ndarray
+        True where some rotation moved the point.
+    """
     fraction = disk_fraction if fraction is None else fraction
     pts = np.array(pts, dtype=float, copy=True)
     touched = np.zeros(len(pts), dtype=bool)

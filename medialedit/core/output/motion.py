@@ -33,9 +33,31 @@ IDENTITY_TOLERANCE = 1e-9
 
 @dataclass(frozen=True)
 class Motion:
-    """One rotation as rendering needs it, in the coordinates after it: centre, radius, angle (degrees,
-    (-180, 180]), the turned part (``moved``), its place before (``moving``), the rest, and the disk arcs
-    (start, width) in radians of atan2 in (x, y) numbers that border the rest and the turned part."""
+    """One rotation as rendering needs it, in the coordinates after it.
+
+    Parameters
+    ----------
+    centre : (float, float)
+        The joint's centre, in pixels.
+    radius : float
+        The joint disk's radius, in pixels.
+    angle : float
+        The turn, in degrees, in (-180, 180].
+    moved : BaseGeometry
+        The turned part, after the turn.
+    rest : BaseGeometry
+        The part that stays.
+    rest_arc : (float, float)
+        The arc (start, width) of the joint disk that borders the rest, in radians of atan2 in (x, y) numbers.
+    moving_arc : (float, float)
+        The arc (start, width) of the joint disk that borders the turned part, after the turn.
+    moving : BaseGeometry or None, default None
+        The turned part's place before the turn.
+    region : tuple of BaseGeometry or None, default None
+        What this motion changes in the picture beyond its disk (None: ``moved`` and ``moving``).
+    chain : int or None, default None
+        The number of the chain (a bend's or a reach's step) this motion is a joint of, or None.
+    """
 
     centre: tuple[float, float]
     radius: float
@@ -66,7 +88,22 @@ class Motion:
 
     @classmethod
     def from_cut(cls, cut: Cut, angle_deg: float, *, region: tuple[BaseGeometry, ...] | None = None) -> Motion:
-        """The motion of turning ``cut``'s moving part by ``angle_deg`` (``region``: see :attr:`region`)."""
+        """The motion of turning ``cut``'s moving part by ``angle_deg``.
+
+        Parameters
+        ----------
+        cut : Cut
+            The cut of the joint.
+        angle_deg : float
+            The turn, in degrees (wrapped to (-180, 180]).
+        region : tuple of BaseGeometry or None, default None
+            What the motion changes beyond its disk (see :attr:`region`).
+
+        Returns
+        -------
+        Motion
+            The motion, with its parts prepared for shapely's predicates.
+        """
         a = wrap_angle(angle_deg)
         o = np.asarray(cut.centre, dtype=float)
         c1, c2 = np.asarray(cut.tangents, dtype=float)
@@ -81,7 +118,13 @@ class Motion:
         return cls(cut.centre, float(cut.radius), a, moved, cut.rest, rest_arc, moving_arc, cut.moving, region)
 
     def bounds(self) -> tuple[float, float, float, float]:
-        """The bounds of everything this motion changes: the part before and after, and the joint disk."""
+        """The bounds of everything this motion changes: the part before and after, and the joint disk.
+
+        Returns
+        -------
+        (float, float, float, float)
+            (minx, miny, maxx, maxy), in pixels, over the finite bounds.
+        """
         ox, oy = self.centre
         r = self.radius
         boxes = [self.moved.bounds, (ox - r, oy - r, ox + r, oy + r)]
@@ -110,8 +153,25 @@ def _complement(arc: tuple[float, float]) -> tuple[float, float]:
 
 
 def cancels(first: Motion, second: Motion, tol: float = IDENTITY_TOLERANCE) -> bool:
-    """Whether ``second`` undoes ``first`` exactly: the same joint (centre and radius within ``tol`` px), the
-    angles summing to zero (within ``tol`` degrees), and ``second`` turning back the part ``first`` turned."""
+    """Whether ``second`` undoes ``first`` exactly.
+
+    That is: the same joint (centre and radius within ``tol`` px), the angles summing to zero (within ``tol``
+    degrees), and ``second`` turning back the part ``first`` turned.
+
+    Parameters
+    ----------
+    first : Motion
+        The earlier motion.
+    second : Motion
+        The motion right after it.
+    tol : float, default IDENTITY_TOLERANCE
+        The tolerance on centres, radii (px) and the angle sum (degrees).
+
+    Returns
+    -------
+    bool
+        True when the two compose to the identity.
+    """
     if math.dist(first.centre, second.centre) > tol or abs(first.radius - second.radius) > tol:
         return False
     if abs(wrap_angle(first.angle + second.angle)) > tol:
@@ -126,8 +186,20 @@ def cancels(first: Motion, second: Motion, tol: float = IDENTITY_TOLERANCE) -> b
 
 
 def effective_motions(motions: list[Motion]) -> list[Motion]:
-    """``motions`` without zero turns and without the pairs that cancel out (innermost first, like brackets:
-    +a, +b, -b, -a leaves nothing)."""
+    """``motions`` without zero turns and without the pairs that cancel out.
+
+    Pairs are matched innermost first, like brackets: +a, +b, -b, -a leaves nothing.
+
+    Parameters
+    ----------
+    motions : list of Motion
+        The motions, in the order applied.
+
+    Returns
+    -------
+    list of Motion
+        The motions that remain, in order.
+    """
     stack: list[Motion] = []
     for m in motions:
         if m.angle == 0.0:

@@ -1,195 +1,31 @@
-"""Windows of the picture and polygon fills inside them: what rendering touches, and nothing more.
+"""Exact rasters of figures and of the changed region: what rendering touches, and nothing more.
 
-A :class:`Box` is a window of whole pixels (x = column, y = row, pixel centres at integers; ends exclusive).
-Figures are rasterized with Pillow's polygon fill inside a box, so the cost follows the box and the outline,
-not the image; :func:`figure_raster` makes the fill exact (pixel centres in the closed figure) by testing only
-the pixels within 2 px of the outline.
+Figures are rasterized with Pillow's polygon fill inside a :class:`~medialedit.core.output.box.Box`, so the cost
+follows the box and the outline, not the image; :func:`figure_raster` makes the fill exact (pixel centres in the
+closed figure) by testing only the pixels within 2 px of the outline, and :func:`changed_region` does the same
+for the pixels within :data:`GROW` px of what a rotation moved. The boxes, fills and masks themselves live in
+:mod:`medialedit.core.output.box` (re-exported here).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import shapely
 from scipy import ndimage
 from shapely.geometry.base import BaseGeometry
 
+from medialedit.core.output.box import (
+    GROW,
+    SUPERSAMPLE,
+    Box,
+    _Canvas,
+    _draw,
+    fill_polygons,
+    nonzero,
+)
 from medialedit.core.shape import polygonal_part
-
-#: Sub-samples per pixel side for antialiased edges.
-SUPERSAMPLE = 4
-#: The changed region is grown by this many pixels (the soft edge of what moved).
-GROW = 2
-
-
-@dataclass(frozen=True)
-class Box:
-    """A window of pixels: columns x0 <= x < x1, rows y0 <= y < y1."""
-
-    x0: int
-    y0: int
-    x1: int
-    y1: int
-
-    @property
-    def width(self) -> int:
-        return max(0, self.x1 - self.x0)
-
-    @property
-    def height(self) -> int:
-        return max(0, self.y1 - self.y0)
-
-    @property
-    def empty(self) -> bool:
-        return self.width == 0 or self.height == 0
-
-    @property
-    def slices(self) -> tuple[slice, slice]:
-        """(rows, columns) to index an (H, W, ...) array with."""
-        return slice(self.y0, self.y1), slice(self.x0, self.x1)
-
-    def grow(self, n: int, size: tuple[int, int]) -> Box:
-        """The box grown by ``n`` px on every side, clipped to an image of ``size`` (width, height)."""
-        w, h = size
-        return Box(max(0, self.x0 - n), max(0, self.y0 - n), min(w, self.x1 + n), min(h, self.y1 + n))
-
-    def union(self, other: Box | None) -> Box:
-        if other is None or other.empty:
-            return self
-        if self.empty:
-            return other
-        return Box(min(self.x0, other.x0), min(self.y0, other.y0), max(self.x1, other.x1), max(self.y1, other.y1))
-
-    def intersection(self, other: Box) -> Box:
-        x0, y0 = max(self.x0, other.x0), max(self.y0, other.y0)
-        return Box(x0, y0, max(x0, min(self.x1, other.x1)), max(y0, min(self.y1, other.y1)))
-
-    def as_tuple(self) -> tuple[int, int, int, int]:
-        return (self.x0, self.y0, self.x1, self.y1)
-
-    @classmethod
-    def around(cls, bounds: tuple[float, float, float, float], margin: int, size: tuple[int, int]) -> Box:
-        """The pixels within ``margin`` px of the (minx, miny, maxx, maxy) ``bounds``, inside ``size``."""
-        w, h = size
-        minx, miny, maxx, maxy = bounds
-        if not all(math.isfinite(v) for v in bounds):
-            return cls(0, 0, 0, 0)
-        return cls(
-            max(0, math.floor(minx) - margin),
-            max(0, math.floor(miny) - margin),
-            min(w, math.ceil(maxx) + margin + 1),
-            min(h, math.ceil(maxy) + margin + 1),
-        )
-
-
-def disk_structure(radius: int = GROW) -> np.ndarray:
-    """The pixels within ``radius`` px (Euclidean) of the centre, as a structuring element."""
-    r = int(radius)
-    yy, xx = np.mgrid[-r : r + 1, -r : r + 1]
-    return xx * xx + yy * yy <= r * r
-
-
-def grow(mask: np.ndarray, radius: int = GROW) -> np.ndarray:
-    """``mask`` (h, w) bool dilated by a disk of ``radius`` px (as ``binary_dilation`` with
-    :func:`disk_structure`, by shifted copies: a few passes over the array)."""
-    m = np.asarray(mask, dtype=bool)
-    out = m.copy()
-    if radius <= 0 or not m.any():
-        return out
-    h, w = m.shape
-    # for each row offset dy, the row-dilated mask by the widest dx the disk allows there
-    rows = {}
-    for dy in range(-radius, radius + 1):
-        half = int(np.floor(np.sqrt(radius * radius - dy * dy)))
-        if half not in rows:
-            r = m.copy()
-            for dx in range(1, half + 1):
-                r[:, dx:] |= m[:, :-dx] if dx < w else False
-                r[:, :-dx] |= m[:, dx:] if dx < w else False
-            rows[half] = r
-        r = rows[half]
-        if dy > 0 and dy < h:
-            out[dy:] |= r[:-dy]
-        elif dy < 0 and -dy < h:
-            out[:dy] |= r[-dy:]
-        elif dy == 0:
-            out |= r
-    return out
-
-
-def _polygons(geom: BaseGeometry) -> list[BaseGeometry]:
-    parts = shapely.get_parts(polygonal_part(geom))
-    # parts surrounding others through their holes are larger: draw them first, islands after
-    return sorted((p for p in parts if not p.is_empty), key=lambda p: -p.area)
-
-
-class _Canvas:
-    """An (h, w) uint8 array and a Pillow image drawing straight into its memory (no copy out), or, where Pillow
-    would not share it, an image whose pixels are copied out at the end. With ``array`` (h, w) uint8, C-contiguous,
-    the drawing goes into that array (copied in and out if Pillow would not share it)."""
-
-    def __init__(self, w: int, h: int, array: np.ndarray | None = None) -> None:
-        from PIL import Image, ImageDraw
-
-        self.array = np.zeros((h, w), dtype=np.uint8) if array is None else array
-        image = Image.frombuffer("L", (w, h), self.array, "raw", "L", 0, 1)
-        image.readonly = 0  # draw into the array's memory (it is ours and writable)
-        first = int(self.array[0, 0])
-        image.putpixel((0, 0), 1 if first != 1 else 2)
-        self.shared = bool(self.array[0, 0] != first)
-        self.array[0, 0] = first
-        if not self.shared:
-            image = Image.frombuffer("L", (w, h), self.array.tobytes(), "raw", "L", 0, 1).copy()
-        self.image = image
-        self.draw = ImageDraw.Draw(image)
-
-    def mask(self) -> np.ndarray:
-        """The drawn pixels (nonzero) as (h, w) bool (with ``array``: that array's memory, when shared)."""
-        if self.shared:
-            return self.array.view(bool)
-        self.array[...] = np.asarray(self.image, dtype=np.uint8) != 0
-        return self.array.view(bool)
-
-
-def nonzero(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(rows, columns) of the True pixels of (h, w) ``mask``, as ``np.nonzero`` (row-major order), by one flat
-    scan: several times faster than ``np.nonzero`` on a large, sparse mask."""
-    m = np.asarray(mask, dtype=bool)
-    flat = np.flatnonzero(m)
-    return np.divmod(flat, max(1, m.shape[1]))
-
-
-def _draw(fill: _Canvas | None, edge: _Canvas | None, geom: BaseGeometry, box: Box, outline: int) -> None:
-    """Draw ``geom``'s fill (exteriors 1, holes 0, largest first) into ``fill`` and a line of width ``outline``
-    along every ring into ``edge`` (either may be None), in ``box``'s pixels."""
-    origin = np.array([box.x0, box.y0], dtype=float)
-    for part in _polygons(geom):
-        for k, ring in enumerate([part.exterior, *part.interiors]):
-            xy = (np.asarray(ring.coords) - origin).ravel().tolist()
-            if fill is not None:
-                fill.draw.polygon(xy, fill=1 if k == 0 else 0)
-            if edge is not None:
-                edge.draw.line(xy, fill=1, width=outline)
-
-
-def fill_polygons(geom: BaseGeometry | None, box: Box, *, outline: int = 0) -> np.ndarray | tuple:
-    """(h, w) bool of ``box``: the pixels Pillow's polygon fill puts in ``geom`` (exact away from the outline).
-
-    With ``outline`` > 0, also returns the pixels within about ``outline`` / 2 px of the outline (a line of
-    that width drawn along every ring), as ``(inside, band)``.
-    """
-    h, w = box.height, box.width
-    if geom is None or geom.is_empty or box.empty:
-        inside = np.zeros((h, w), dtype=bool)
-        return (inside, inside.copy()) if outline else inside
-    fill = _Canvas(w, h)
-    edge = _Canvas(w, h) if outline else None
-    _draw(fill, edge, geom, box, outline)
-    if edge is not None:
-        return fill.mask(), edge.mask()
-    return fill.mask()
 
 
 def figure_raster(figure: BaseGeometry, shape: tuple[int, int], box: Box | None = None) -> np.ndarray:
@@ -197,6 +33,20 @@ def figure_raster(figure: BaseGeometry, shape: tuple[int, int], box: Box | None 
 
     Pillow's scanline fill classifies the pixels; those within 2 px of the outline, where a fill rule may
     differ from the exact predicate, are tested exactly with shapely.
+
+    Parameters
+    ----------
+    figure : BaseGeometry
+        The figure, in pixel coordinates.
+    shape : (int, int)
+        The image's (H, W).
+    box : Box, optional
+        The window to rasterize; the whole image when None.
+
+    Returns
+    -------
+    (H, W) or (h, w) bool array
+        True where the pixel centre lies in the closed figure.
     """
     return figure_raster_band(figure, shape, box)[0]
 
@@ -204,8 +54,26 @@ def figure_raster(figure: BaseGeometry, shape: tuple[int, int], box: Box | None 
 def figure_raster_band(
     figure: BaseGeometry, shape: tuple[int, int], box: Box | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`figure_raster` and the flat indices (row-major, in the window) of the pixels near the outline that
-    were tested exactly: every pixel whose centre lies on the outline is among them."""
+    """:func:`figure_raster` and the flat indices (row-major, in the window) of the pixels tested exactly.
+
+    Those are the pixels near the outline: every pixel whose centre lies on the outline is among them.
+
+    Parameters
+    ----------
+    figure : BaseGeometry
+        The figure, in pixel coordinates.
+    shape : (int, int)
+        The image's (H, W).
+    box : Box, optional
+        The window to rasterize; the whole image when None.
+
+    Returns
+    -------
+    inside : (H, W) or (h, w) bool array
+        As :func:`figure_raster`.
+    flat : (N,) int array
+        The flat indices of the pixels tested exactly with shapely.
+    """
     h, w = shape
     window = Box(0, 0, w, h) if box is None else box
     inside, band = fill_polygons(figure, window, outline=5)
@@ -228,6 +96,18 @@ def changed_region(parts: list[tuple[list[BaseGeometry], tuple[float, float], fl
     exact distance. The disk is tested analytically (distance from its centre at most radius + :data:`GROW`).
     An outline pixel is tested only against the polygons whose outline it is near, and only when no other
     polygon or disk holds it already.
+
+    Parameters
+    ----------
+    parts : list of (list of BaseGeometry, (float, float), float)
+        Each part's polygons (None or empty ones are skipped), joint disk centre and disk radius.
+    box : Box
+        The window of pixels computed.
+
+    Returns
+    -------
+    (h, w) bool array
+        True where the pixel centre lies within :data:`GROW` px of some part.
     """
     region = np.zeros((box.height, box.width), dtype=bool)
     if box.empty:
@@ -274,10 +154,10 @@ def _offsets_into(region: np.ndarray, box: Box, geoms: list[BaseGeometry], disks
     for (cx, cy), radius in disks:
         inside |= (x - cx) ** 2 + (y - cy) ** 2 <= radius * radius
     held = [np.isin(flat, p[4], assume_unique=True) for p in pieces]
-    for (_, _, sub, fill, _), in_band in zip(pieces, held, strict=True):
+    for (_, _, sub, sub_fill, _), in_band in zip(pieces, held, strict=True):
         r, c = rows + (box.y0 - sub.y0), cols + (box.x0 - sub.x0)
         k = np.flatnonzero(~in_band & ~inside & (r >= 0) & (r < sub.height) & (c >= 0) & (c < sub.width))
-        inside[k] = fill[r[k], c[k]]  # away from its own outline, a polygon's fill is exact
+        inside[k] = sub_fill[r[k], c[k]]  # away from its own outline, a polygon's fill is exact
     for (geom, wide, _, _, _), in_band in zip(pieces, held, strict=True):
         k = np.flatnonzero(in_band & ~inside)
         if k.size:
@@ -314,8 +194,24 @@ def _disk_into(region: np.ndarray, box: Box, centre: tuple[float, float], radius
 def coverage(
     figure: BaseGeometry, shape: tuple[int, int], inside: np.ndarray | None = None, box: Box | None = None
 ) -> np.ndarray:
-    """The share of each pixel's square covered by the figure (4 x 4 sub-samples), computed only near the
-    outline; (H, W) float of the image or (h, w) of ``box``; ``inside`` is :func:`figure_raster` if known."""
+    """The share of each pixel's square covered by the figure (4 x 4 sub-samples), computed only near the outline.
+
+    Parameters
+    ----------
+    figure : BaseGeometry
+        The figure, in pixel coordinates.
+    shape : (int, int)
+        The image's (H, W).
+    inside : bool array, optional
+        :func:`figure_raster` of the same window, if known (computed otherwise).
+    box : Box, optional
+        The window to compute; the whole image when None.
+
+    Returns
+    -------
+    (H, W) or (h, w) float array
+        The covered share of each pixel, in [0, 1].
+    """
     h, w = shape
     window = Box(0, 0, w, h) if box is None else box
     if inside is None:
@@ -336,14 +232,8 @@ def coverage(
 
 
 __all__ = [
-    "GROW",
-    "Box",
     "changed_region",
     "coverage",
-    "disk_structure",
     "figure_raster",
     "figure_raster_band",
-    "fill_polygons",
-    "grow",
-    "nonzero",
 ]

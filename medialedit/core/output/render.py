@@ -2,7 +2,7 @@
 
 **Untouched is untouched.** The *changed region* is, for every rotation that does not cancel out (see
 :func:`medialedit.core.output.motion.effective_motions`), the moved part's old place, its new place and the joint
-disk, grown by :data:`~medialedit.core.output.region.GROW` px. Every pixel outside it is the source's own value,
+disk, grown by :data:`~medialedit.core.output.box.GROW` px. Every pixel outside it is the source's own value,
 byte for byte (grey stays grey, 16-bit grey stays 16-bit, RGB gets no alpha, RGBA keeps its alpha); all the
 floating-point work happens inside the region's bounding box (a :class:`Patch`), so the cost follows the region,
 not the image. A document with no rotation, or with rotations that cancel, renders exactly as its source.
@@ -34,11 +34,12 @@ from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.deform import Cut
 from medialedit.core.output.base import base_pixels, source_kind
+from medialedit.core.output.box import GROW, Box
 from medialedit.core.output.colour import colour_patch
 from medialedit.core.output.fill import check_background
 from medialedit.core.output.mapping import ExactPieces, disk_fraction, map_back, map_back_grid
 from medialedit.core.output.motion import Motion, cut_motions, document_motions, effective_motions
-from medialedit.core.output.region import GROW, Box, changed_region, coverage, figure_raster, figure_raster_band
+from medialedit.core.output.region import changed_region, coverage, figure_raster, figure_raster_band
 from medialedit.core.raster.pixels import NativePixels, to_rgba
 
 if TYPE_CHECKING:

@@ -6,15 +6,9 @@ Public surface: :func:`read_image` and :class:`SourceImage` (decoded pixels), :c
 walk (:mod:`medialedit.core.raster.lattice`) is private to the boundary. Uses the shape stage only.
 """
 
+from medialedit.core.raster.binarize import MaskError, clean_specks, figure_mask
 from medialedit.core.raster.boundary import Boundary, trace_boundary
-from medialedit.core.raster.image import (
-    MAX_PIXELS,
-    MaskError,
-    MaskOptions,
-    clean_specks,
-    figure_mask,
-    read_image,
-)
+from medialedit.core.raster.image import MAX_PIXELS, MaskOptions, read_image
 from medialedit.core.raster.matte import border_colour, border_is_plain
 from medialedit.core.raster.source import SourceImage
 

@@ -41,6 +41,7 @@ from shapely.geometry import MultiPolygon, Polygon
 
 from medialedit.core.errors import FigureError
 from medialedit.core.raster import lattice as _lattice
+from medialedit.core.raster.loops import corridor_loops
 from medialedit.core.shape import Figure, clean_ring, polygonal_part
 
 #: The most holes a traced figure keeps; the smallest beyond these are filled (see the module docstring).
@@ -181,7 +182,7 @@ def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: li
     dropped_whole: list[tuple[int, int]] = []
     filled_whole: list[tuple[int, int]] = []
     paths = _lattice.closed_paths(bflat, wflat, wp, corridors)
-    for (first, end, outer, b), (loops, signs, lost) in zip(corridors, _lattice.corridor_loops(paths), strict=True):
+    for (first, end, outer, b), (loops, signs, lost) in zip(corridors, corridor_loops(paths), strict=True):
         if not loops:
             # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
             # (all its pixels filled).

@@ -29,7 +29,18 @@ Window = tuple[int, int, int, int]  # (y0, y1, x0, x1)
 
 
 def border_pixels(array: np.ndarray) -> np.ndarray:
-    """The pixels of the image border (rows 0 and H-1, columns 0 and W-1), each once: (N,) or (N, C)."""
+    """The pixels of the image border (rows 0 and H-1, columns 0 and W-1), each once.
+
+    Parameters
+    ----------
+    array : (H, W) or (H, W, C) ndarray
+        The image.
+
+    Returns
+    -------
+    (N,) or (N, C) ndarray
+        The border pixels (all the pixels of an image at most 2 px high or wide).
+    """
     a = np.asarray(array)
     if a.shape[0] <= 2 or a.shape[1] <= 2:
         return a.reshape(-1, *a.shape[2:])
@@ -37,14 +48,37 @@ def border_pixels(array: np.ndarray) -> np.ndarray:
 
 
 def border_colour(array: np.ndarray) -> np.ndarray:
-    """The per-channel median of the border pixels of ``array`` (native values, float64; (C,) or ())."""
+    """The per-channel median of the border pixels of ``array``, in its native values.
+
+    Parameters
+    ----------
+    array : (H, W) or (H, W, C) ndarray
+        The image.
+
+    Returns
+    -------
+    () or (C,) float64 ndarray
+        The median of each channel over the border.
+    """
     return np.median(border_pixels(array).astype(np.float64), axis=0)
 
 
 def border_is_plain(values) -> bool:
-    """Whether the border of ``values`` ((H, W) or (H, W, C) in [0, 1], or a SourceImage, whose border alone is
-    read) is one plain colour: at least :data:`PLAIN_SHARE` of its pixels within :data:`PLAIN_TOLERANCE`
-    (Euclidean / sqrt(C)) of its median."""
+    """Whether the border of ``values`` is one plain colour.
+
+    Plain: at least :data:`PLAIN_SHARE` of its pixels within :data:`PLAIN_TOLERANCE` (Euclidean / sqrt(C)) of
+    its median.
+
+    Parameters
+    ----------
+    values : ndarray or SourceImage
+        (H, W) or (H, W, C) values in [0, 1], or a SourceImage, whose border alone is read.
+
+    Returns
+    -------
+    bool
+        True for a plain border.
+    """
     border = getattr(values, "border_values", None)
     b = border() if border is not None else border_pixels(values).astype(np.float64)
     b = b.reshape(len(b), -1)
@@ -53,8 +87,20 @@ def border_is_plain(values) -> bool:
 
 
 def background_distance(values: np.ndarray, background: np.ndarray | float) -> np.ndarray:
-    """(h, w) float32: each pixel's distance from the background value in [0, 1], as the binarization measures
-    it (colour (h, w, 3): Euclidean / sqrt(3); grey (h, w): the signed difference)."""
+    """Each pixel's distance from the background value, as the binarization measures it.
+
+    Parameters
+    ----------
+    values : (h, w) or (h, w, 3) ndarray
+        Grey or colour values in [0, 1].
+    background : ndarray or float
+        The background value (one per channel for colour).
+
+    Returns
+    -------
+    (h, w) float32 ndarray
+        For colour, the Euclidean distance / sqrt(3), in [0, 1]; for grey, the signed difference.
+    """
     crop = np.asarray(values, dtype=np.float32)
     if crop.ndim == 3:
         d = crop - np.asarray(background, dtype=np.float32)
@@ -132,8 +178,24 @@ def _values_at(source, window: Window, select: np.ndarray) -> np.ndarray:
 
 
 def erode_cross(mask: np.ndarray, iterations: int = 1, *, outside: bool = True) -> np.ndarray:
-    """``mask`` (h, w) bool eroded ``iterations`` times by the 3 x 3 cross, by shifted slices (as scipy's
-    ``binary_erosion`` with ``border_value=outside``: pixels beyond the array count as ``outside``)."""
+    """``mask`` eroded ``iterations`` times by the 3 x 3 cross, by shifted slices.
+
+    The result equals scipy's ``binary_erosion`` with ``border_value=outside``.
+
+    Parameters
+    ----------
+    mask : (h, w) bool ndarray
+        The mask (not changed).
+    iterations : int, default 1
+        How many times to erode.
+    outside : bool, default True
+        What the pixels beyond the array count as.
+
+    Returns
+    -------
+    (h, w) bool ndarray
+        The eroded mask (a new array).
+    """
     out = np.array(mask, dtype=bool, copy=True)
     for _ in range(iterations):
         prev = out.copy()

@@ -25,19 +25,19 @@ _EIGHT = np.ones((3, 3), dtype=bool)
 class ObjectReport:
     """What object selection did to a mask.
 
-    Attributes
+    Parameters
     ----------
     components : int or None
         Components (8-connected) of the mask before a pick, specks left out (None: not counted).
-    specks : int
+    specks : int, default 0
         Components left out for being smaller than the speck size.
-    speck_pixels : int
+    speck_pixels : int, default 0
         Their pixels in all.
-    min_speck : int
+    min_speck : int, default 0
         The speck size used (0: none left out).
-    picked : tuple of float or None
+    picked : tuple of float or None, default None
         The point the object was picked at.
-    others : int
+    others : int, default 0
         Components left out because another one was picked.
     """
 
@@ -49,7 +49,13 @@ class ObjectReport:
     others: int = 0
 
     def lines(self) -> list[str]:
-        """One-line notes for the user: specks left out, objects not picked, the hint about picking one."""
+        """One-line notes for the user: specks left out, objects not picked, the hint about picking one.
+
+        Returns
+        -------
+        list of str
+            The notes, possibly none.
+        """
         out = []
         if self.specks:
             out.append(
@@ -65,7 +71,18 @@ class ObjectReport:
 
 
 def many_components_hint(components: int) -> str:
-    """The one-line hint for a photo-like mask of ``components`` components."""
+    """The one-line hint for a photo-like mask of ``components`` components.
+
+    Parameters
+    ----------
+    components : int
+        The mask's number of components.
+
+    Returns
+    -------
+    str
+        The hint, naming ``--object`` and the editor's click.
+    """
     return (
         f"the mask has {components} separate objects: pick the one to edit with --object X,Y "
         "(in the editor: click it)"
@@ -75,8 +92,24 @@ def many_components_hint(components: int) -> str:
 def pick_object(mask: np.ndarray, x: float, y: float) -> tuple[np.ndarray, int]:
     """The component of ``mask`` (8-connected) holding the pixel nearest (x, y), or nearest to it.
 
-    Returns the component's mask and how many other components were left out. Raises :class:`ImageError` for
-    a non-finite point or an empty mask.
+    Parameters
+    ----------
+    mask : (H, W) bool ndarray
+        The mask.
+    x, y : float
+        The point (column, row), in pixels.
+
+    Returns
+    -------
+    picked : (H, W) bool ndarray
+        The component's mask.
+    others : int
+        How many other components were left out.
+
+    Raises
+    ------
+    ImageError
+        For a non-finite point or an empty mask.
     """
     if not (math.isfinite(float(x)) and math.isfinite(float(y))):
         raise ImageError(f"the object point must be finite numbers, got ({x}, {y})")
@@ -88,8 +121,27 @@ def pick_object(mask: np.ndarray, x: float, y: float) -> tuple[np.ndarray, int]:
 
 
 def nearest_true(mask: np.ndarray, x: float, y: float) -> tuple[int, int]:
-    """(row, column) of the True pixel of ``mask`` nearest the point (x, y), searched in growing windows (the
-    cost follows the distance, not the image). Raises :class:`ImageError` when the mask is empty."""
+    """(row, column) of the True pixel of ``mask`` nearest the point (x, y), searched in growing windows.
+
+    The cost follows the distance, not the image.
+
+    Parameters
+    ----------
+    mask : (H, W) bool ndarray
+        The mask.
+    x, y : float
+        The point (column, row), in pixels.
+
+    Returns
+    -------
+    (int, int)
+        The nearest True pixel's (row, column).
+
+    Raises
+    ------
+    ImageError
+        When the mask is empty.
+    """
     h, w = mask.shape
     r0 = min(max(int(round(y)), 0), h - 1)
     c0 = min(max(int(round(x)), 0), w - 1)
@@ -115,7 +167,23 @@ def nearest_true(mask: np.ndarray, x: float, y: float) -> tuple[int, int]:
 def remove_specks(mask: np.ndarray, min_speck: int) -> tuple[np.ndarray, int, int, int]:
     """``mask`` without its components of fewer than ``min_speck`` pixels.
 
-    Returns (mask, components kept, specks removed, pixels removed).
+    Parameters
+    ----------
+    mask : (H, W) bool ndarray
+        The mask (not changed).
+    min_speck : int
+        The smallest component kept, in pixels; 0 or less keeps every one.
+
+    Returns
+    -------
+    mask : (H, W) bool ndarray
+        A new mask without the specks.
+    kept : int
+        The components kept.
+    specks : int
+        The components removed.
+    pixels : int
+        The pixels removed.
     """
     m = np.array(mask, dtype=bool, copy=True)
     labels, n = ndimage.label(m, structure=_EIGHT)
@@ -134,8 +202,30 @@ def select_objects(
     """Leave out specks (fewer than ``min_speck`` px) and, with ``pick``, every component but the picked one.
 
     The components are counted only when specks are removed or an object is picked (labelling costs a pass
-    over the image); otherwise the report's count is ``components`` as given (None: not counted). Raises
-    :class:`ImageError` when nothing is left.
+    over the image); otherwise the report's count is ``components`` as given (None: not counted).
+
+    Parameters
+    ----------
+    mask : (H, W) bool ndarray
+        The mask.
+    min_speck : int, default 0
+        The smallest component kept, in pixels (0: none left out).
+    pick : (float, float) or None, default None
+        The point (x, y) naming the object to keep, or None to keep them all.
+    components : int or None, default None
+        The mask's component count, if known, reported when nothing has to be counted.
+
+    Returns
+    -------
+    mask : (H, W) bool ndarray
+        The objects kept.
+    report : ObjectReport
+        What was left out.
+
+    Raises
+    ------
+    ImageError
+        When nothing is left (every component a speck, an empty mask, or a non-finite point).
     """
     m = np.asarray(mask, dtype=bool)
     specks = speck_pixels = 0

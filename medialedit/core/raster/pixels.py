@@ -32,7 +32,7 @@ WIDE_GREY = ("I", "F")
 class NativePixels:
     """The pixels in the source's own terms.
 
-    Attributes
+    Parameters
     ----------
     array : ndarray
         (H, W) for grey, (H, W, C) otherwise; uint8, or uint16 for 16-bit grey.
@@ -45,10 +45,12 @@ class NativePixels:
 
     @property
     def channels(self) -> int:
+        """The number of channels: 1 for (H, W) pixels, else C."""
         return 1 if self.array.ndim == 2 else int(self.array.shape[2])
 
     @property
     def has_alpha(self) -> bool:
+        """Whether the pixels carry alpha (mode "LA" or "RGBA")."""
         return self.mode in ("LA", "RGBA")
 
     @property
@@ -58,7 +60,18 @@ class NativePixels:
 
 
 def native_mode(source) -> str:
-    """The PIL mode an exported picture of ``source`` is written in (see the table in the module docstring)."""
+    """The PIL mode an exported picture of ``source`` is written in (see the table in the module docstring).
+
+    Parameters
+    ----------
+    source : SourceImage
+        The source image.
+
+    Returns
+    -------
+    str
+        "1", "L", "I;16", "LA", "RGB" or "RGBA".
+    """
     mode = source.mode
     if mode == "1":
         return "1"
@@ -74,7 +87,18 @@ def native_mode(source) -> str:
 
 
 def native_pixels(source) -> NativePixels:
-    """The pixels of ``source`` (a SourceImage) in its own terms; views into ``source.pixels`` where possible."""
+    """The pixels of ``source`` in its own terms; views into ``source.pixels`` where possible.
+
+    Parameters
+    ----------
+    source : SourceImage
+        The source image.
+
+    Returns
+    -------
+    NativePixels
+        The array and the mode it is written in (:func:`native_mode`).
+    """
     mode = native_mode(source)
     if mode == "I;16":
         values = np.asarray(source.values, dtype=np.float64)
@@ -92,7 +116,20 @@ def native_pixels(source) -> NativePixels:
 
 
 def to_rgba(array: np.ndarray, mode: str) -> np.ndarray:
-    """A native array (as :func:`native_pixels` gives it) as (H, W, 4) uint8 straight-alpha RGBA."""
+    """A native array (as :func:`native_pixels` gives it) as (H, W, 4) uint8 straight-alpha RGBA.
+
+    Parameters
+    ----------
+    array : ndarray
+        (H, W), (H, W, 2), (H, W, 3) or (H, W, 4); uint8, or uint16 for 16-bit grey.
+    mode : str
+        The array's PIL mode (not read: the shape and dtype tell the layout).
+
+    Returns
+    -------
+    (H, W, 4) uint8 ndarray
+        The RGBA pixels (a new array).
+    """
     a = np.asarray(array)
     if a.dtype == np.uint16:
         a = ((a.astype(np.uint32) * 255 + 32767) // 65535).astype(np.uint8)
@@ -115,7 +152,20 @@ def to_rgba(array: np.ndarray, mode: str) -> np.ndarray:
 
 
 def to_pil(array: np.ndarray, mode: str):
-    """A PIL image of a native array in ``mode`` (see :func:`native_pixels`)."""
+    """A PIL image of a native array in ``mode`` (see :func:`native_pixels`).
+
+    Parameters
+    ----------
+    array : ndarray
+        The native array.
+    mode : str
+        Its PIL mode: "1" is written from values above 127, "I;16" as little-endian 16 bits.
+
+    Returns
+    -------
+    PIL.Image.Image
+        The image.
+    """
     from PIL import Image
 
     a = np.ascontiguousarray(array)

@@ -101,8 +101,10 @@ class SourceImage:
 
     @property
     def levels(self) -> np.ndarray:
-        """The 8-bit grey (H, W) or colour (H, W, 3) uint8 values, views into :attr:`pixels` (for a 16-bit or
-        float file: its values rounded to 8 bits)."""
+        """The 8-bit grey (H, W) or colour (H, W, 3) uint8 values, views into :attr:`pixels`.
+
+        For a 16-bit or float file: its values rounded to 8 bits.
+        """
         p = self._pixels
         if p.ndim == 2:
             return p
@@ -126,8 +128,10 @@ class SourceImage:
 
     @property
     def values(self) -> np.ndarray:
-        """Grey (H, W) or colour (H, W, 3) float64 values in [0, 1] (made once for an 8-bit file, then kept:
-        prefer :meth:`values_window` and :attr:`levels`)."""
+        """Grey (H, W) or colour (H, W, 3) float64 values in [0, 1].
+
+        Made once for an 8-bit file, then kept: prefer :meth:`values_window` and :attr:`levels`.
+        """
         if self._values is None:
             self._values = self.levels / 255.0
         return self._values
@@ -152,8 +156,13 @@ class SourceImage:
         return self.levels[y0:y1, x0:x1].astype(dtype) / dtype(255.0)
 
     def border_values(self) -> np.ndarray:
-        """The values of the image border (rows 0 and H-1, columns 0 and W-1), each once: (N,) or (N, 3)
-        float64."""
+        """The values of the image border (rows 0 and H-1, columns 0 and W-1), each once.
+
+        Returns
+        -------
+        (N,) or (N, 3) float64 ndarray
+            The border's grey or colour values, in [0, 1].
+        """
         if self._values is not None:
             return np.asarray(border_pixels(self._values), dtype=np.float64)
         return border_pixels(self.levels) / 255.0
@@ -216,7 +225,22 @@ def _channels_equal(pixels: np.ndarray) -> bool:
 
 
 def from_pixels(pixels: np.ndarray, path: str | None, mode: str) -> SourceImage:
-    """An image of (H, W, 3|4) uint8 pixels; alpha counts when it is not 255 everywhere."""
+    """An image of (H, W, 3|4) uint8 pixels; alpha counts when it is not 255 everywhere.
+
+    Parameters
+    ----------
+    pixels : (H, W, 3) or (H, W, 4) uint8 ndarray
+        The decoded pixels (kept, not copied).
+    path : str or None
+        The file the pixels came from, if any.
+    mode : str
+        The file's PIL mode.
+
+    Returns
+    -------
+    SourceImage
+        The image.
+    """
     has_alpha = pixels.shape[2] == 4 and bool((pixels[..., 3] != 255).any())
     return SourceImage(pixels=pixels, path=path, mode=mode, has_alpha=has_alpha)
 

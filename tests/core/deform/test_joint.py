@@ -29,7 +29,8 @@ from medialedit.core.deform import (
     rest_arc_degrees,
     snap_joint,
 )
-from medialedit.core.deform.joint import corner_message, loop_message, tangent_direction
+from medialedit.core.deform.fragment import tangent_direction
+from medialedit.core.deform.joint import corner_message, loop_message
 from medialedit.core.errors import DeformationError, MedialEditError, SkeletonError
 from medialedit.core.medial import build_skeleton
 from medialedit.core.shape import figure_from_points

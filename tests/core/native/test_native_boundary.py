@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 
 from medialedit.core.errors import FigureError
 from medialedit.core.raster import lattice, trace_boundary
+from medialedit.core.raster import loops as ring_loops_module
 from tests.core.native._images import IMAGE_PARAMS, image_id, image_mask
 
 
@@ -47,7 +48,7 @@ def test_random_masks_give_identical_corridors_and_paths(switch, spec):
     assert len(offsets) == len(cn) + 1
     native_paths = [list(map(tuple, points[s:e].tolist())) for s, e in zip(offsets[:-1], offsets[1:], strict=True)]
     assert native_paths == pure
-    assert lattice.ring_loops((points, offsets)) == lattice.ring_loops(pure)
+    assert ring_loops_module.ring_loops((points, offsets)) == ring_loops_module.ring_loops(pure)
 
 
 @given(MASKS)
@@ -105,16 +106,16 @@ def test_vectorized_corridor_loops_are_ring_loops(switch, spec):
     padded = _pad(_random_mask(*spec))
     bs, ws, corridors = lattice.walk_corridors(padded)
     (flat, listed) = switch(lattice.closed_paths, bs, ws, padded.shape[1], corridors)
-    expected = lattice.ring_loops(listed)
+    expected = ring_loops_module.ring_loops(listed)
     for paths in (flat, listed):
-        loops, signs = _as_lists(lattice.corridor_loops(paths))
+        loops, signs = _as_lists(ring_loops_module.corridor_loops(paths))
         assert loops == expected
         for (rings, _), sign in zip(expected, signs, strict=True):
-            assert sign == [1 if lattice.signed_area2(r) > 0 else -1 for r in rings]
+            assert sign == [1 if ring_loops_module.signed_area2(r) > 0 else -1 for r in rings]
 
 
 def test_corridor_loops_split_a_ring_that_touches_itself():
     eight = [(0, 0), (2, 0), (2, 2), (4, 2), (4, 4), (2, 4), (2, 2), (0, 2)]
-    loops, signs, lost = lattice.corridor_loops([eight])[0]
-    assert [q.tolist() for q in loops] == [list(map(list, q)) for q in lattice.ring_loops([eight])[0][0]]
+    loops, signs, lost = ring_loops_module.corridor_loops([eight])[0]
+    assert [q.tolist() for q in loops] == [list(map(list, q)) for q in ring_loops_module.ring_loops([eight])[0][0]]
     assert len(loops) == 2 and signs == [1, 1] and (2, 2, 2, 2) in lost

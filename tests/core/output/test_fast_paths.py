@@ -22,9 +22,10 @@ from hypothesis import strategies as st
 from PIL import Image
 
 from medialedit.core.edit import EditDocument, Rotation
+from medialedit.core.output.box import GROW, Box
 from medialedit.core.output.mapping import Grids, map_back_grid, map_region
 from medialedit.core.output.motion import document_motions, effective_motions
-from medialedit.core.output.region import GROW, Box, changed_region, figure_raster_band
+from medialedit.core.output.region import changed_region, figure_raster_band
 from medialedit.core.output.render import changed_box, render_native, render_patch
 from medialedit.core.raster.matte import EDGE_BAND, background_distance, erode_cross, estimate_matte
 from medialedit.core.raster.source import SourceImage

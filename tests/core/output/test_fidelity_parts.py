@@ -19,8 +19,9 @@ from skimage import data
 
 from medialedit.cli import main
 from medialedit.core.edit.document import EditDocument, Rotation
+from medialedit.core.output.box import GROW, Box, disk_structure, grow
 from medialedit.core.output.fill import pull_push
-from medialedit.core.output.region import GROW, Box, changed_region, disk_structure, grow
+from medialedit.core.output.region import changed_region
 from medialedit.core.raster.image import MaskOptions
 from medialedit.core.raster.matte import estimate_matte
 from medialedit.core.raster.objects import nearest_true, pick_object

@@ -19,6 +19,7 @@ from hypothesis.extra.numpy import arrays
 from scipy.spatial import ConvexHull
 
 from medialedit.core.raster import lattice
+from medialedit.core.raster import loops as ring_loops_module
 
 
 def _pad(mask: np.ndarray) -> np.ndarray:
@@ -105,7 +106,7 @@ def test_a_single_pixel_has_one_corridor_of_six_portals_and_no_area():
     # its axis neighbours and the two "\" diagonal neighbours
     assert {tuple(p) for p in white.tolist()} == {(0, 1), (2, 1), (1, 0), (1, 2), (0, 0), (2, 2)}
     assert _path(outer, black, white) == [(1, 1)]
-    ((loops, lost),) = lattice.ring_loops([[(1, 1)]])
+    ((loops, lost),) = ring_loops_module.ring_loops([[(1, 1)]])
     assert loops == [] and lost == [(1, 1, 1, 1)]
 
 
@@ -133,10 +134,10 @@ def test_a_block_gives_the_rectangle_of_its_centres(rows, cols, expected):
     mask = np.ones((rows, cols), dtype=bool)
     ((outer, black, white, *_),) = _corridors(mask)
     path = _path(outer, black, white)
-    ring = lattice.ring_loops([path])[0][0]
+    ring = ring_loops_module.ring_loops([path])[0][0]
     assert len(ring) == 1
     assert sorted(ring[0]) == sorted(expected)
-    assert lattice.signed_area2(ring[0]) == 2 * (rows - 1) * (cols - 1)
+    assert ring_loops_module.signed_area2(ring[0]) == 2 * (rows - 1) * (cols - 1)
 
 
 def _disk(n: int, cx: float, cy: float, a: float, b: float, angle: float) -> np.ndarray:
@@ -158,11 +159,11 @@ def test_a_convex_blob_gives_the_hull_of_its_pixel_centres(cx, cy, a, b, angle):
     if len(outers) != 1 or len(corridors) != 1:
         return  # a sampled ellipse is not always digitally convex; the hull claim is for those that are
     outer, black, white, *_ = outers[0]
-    loops = lattice.ring_loops([_path(outer, black, white)])[0][0]
+    loops = ring_loops_module.ring_loops([_path(outer, black, white)])[0][0]
     assert len(loops) == 1
     ring = loops[0]
     assert set(ring) == {tuple(p) for p in pts[hull.vertices].tolist()}
-    assert lattice.signed_area2(ring) == pytest.approx(2 * hull.volume, abs=1e-9)  # counter-clockwise
+    assert ring_loops_module.signed_area2(ring) == pytest.approx(2 * hull.volume, abs=1e-9)  # counter-clockwise
     assert _length(ring) == pytest.approx(hull.area, rel=1e-12)
 
 
@@ -172,9 +173,9 @@ def test_a_convex_hole_gives_the_hull_of_its_white_centres_clockwise():
     corridors = _corridors(mask)
     (hole,) = [c for c in corridors if not c[0]]
     path = _path(*hole[:3])
-    ring = lattice.ring_loops([path])[0][0][0]
+    ring = ring_loops_module.ring_loops([path])[0][0][0]
     assert sorted(ring) == sorted([(2, 3), (7, 3), (7, 5), (2, 5)])
-    assert lattice.signed_area2(ring) == -2 * 5 * 2
+    assert ring_loops_module.signed_area2(ring) == -2 * 5 * 2
 
 
 @given(arrays(np.bool_, st.tuples(st.integers(2, 7), st.integers(2, 7))))
@@ -196,7 +197,7 @@ def test_the_funnel_pulls_a_staircase_straight():
         mask[i, max(0, i - 1) : i + 2] = True
     ((outer, black, white, *_),) = _corridors(mask)
     path = _path(outer, black, white)
-    (ring,), _ = lattice.ring_loops([path])[0]
+    (ring,), _ = ring_loops_module.ring_loops([path])[0]
     assert sorted(ring) == sorted([(0, 0), (1, 0), (7, 6), (7, 7), (6, 7), (0, 1)])
     assert _length(ring) <= _length(white) - 1.0
     poly = shapely.Polygon(ring)
@@ -208,45 +209,45 @@ def test_the_funnel_pulls_a_staircase_straight():
 
 
 def test_collinear_vertices_go_without_a_box():
-    ((loops, lost),) = lattice.ring_loops([[(0, 0), (2, 0), (4, 0), (4, 4), (2, 4), (0, 4), (0, 2)]])
+    ((loops, lost),) = ring_loops_module.ring_loops([[(0, 0), (2, 0), (4, 0), (4, 4), (2, 4), (0, 4), (0, 2)]])
     assert [sorted(r) for r in loops] == [sorted([(0, 0), (4, 0), (4, 4), (0, 4)])]
     assert lost == []
 
 
 def test_a_spike_goes_with_a_box_around_it():
-    ((loops, lost),) = lattice.ring_loops([[(0, 0), (4, 0), (4, 4), (4, 7), (4, 4), (0, 4)]])
+    ((loops, lost),) = ring_loops_module.ring_loops([[(0, 0), (4, 0), (4, 4), (4, 7), (4, 4), (0, 4)]])
     assert [sorted(r) for r in loops] == [sorted([(0, 0), (4, 0), (4, 4), (0, 4)])]
     assert len(lost) >= 1 and all(b[0] <= 4 <= b[2] and b[1] <= 4 and b[3] >= 7 for b in lost)
 
 
 def test_a_ring_without_area_has_no_loop():
     # (the boundary stage drops or fills such a corridor whole; any box given stays on the ring's line)
-    ((loops, lost),) = lattice.ring_loops([[(1, 1), (3, 1), (5, 1), (3, 1)]])
+    ((loops, lost),) = ring_loops_module.ring_loops([[(1, 1), (3, 1), (5, 1), (3, 1)]])
     assert loops == []
     assert all(1 <= b[0] <= b[2] <= 5 and b[1] == b[3] == 1 for b in lost)
 
 
 def test_a_ring_touching_itself_splits_into_two_loops_and_boxes_the_pinch():
     eight = [(0, 0), (2, 0), (2, 2), (4, 2), (4, 4), (2, 4), (2, 2), (0, 2)]
-    parts = lattice.split_loops(eight)
+    parts = ring_loops_module.split_loops(eight)
     assert sorted(sorted(p) for p in parts) == [sorted([(0, 0), (2, 0), (2, 2), (0, 2)]),
                                                  sorted([(2, 2), (4, 2), (4, 4), (2, 4)])]
-    ((loops, lost),) = lattice.ring_loops([eight])
+    ((loops, lost),) = ring_loops_module.ring_loops([eight])
     assert len(loops) == 2 and (2, 2, 2, 2) in lost
-    assert sum(lattice.signed_area2(r) for r in loops) == 2 * 8
+    assert sum(ring_loops_module.signed_area2(r) for r in loops) == 2 * 8
 
 
 def test_split_loops_leaves_a_simple_ring_alone():
     ring = [(0, 0), (3, 0), (3, 3), (0, 3)]
-    assert lattice.split_loops(ring) == [ring]
+    assert ring_loops_module.split_loops(ring) == [ring]
 
 
 @given(st.lists(st.tuples(st.integers(-2**40, 2**40), st.integers(-2**40, 2**40)), min_size=3, max_size=9,
                 unique=True))
 def test_signed_area_is_exact_and_oriented(points):
-    twice = lattice.signed_area2(points)
+    twice = ring_loops_module.signed_area2(points)
     assert isinstance(twice, int)
-    assert lattice.signed_area2(points[::-1]) == -twice
+    assert ring_loops_module.signed_area2(points[::-1]) == -twice
     exact = sum(points[i - 1][0] * points[i][1] - points[i][0] * points[i - 1][1] for i in range(len(points)))
     assert twice == exact
     ring = shapely.LinearRing(points)

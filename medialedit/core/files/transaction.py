@@ -1,30 +1,14 @@
-"""Writing files: every output is staged in a temporary file beside its target, then renamed over it.
+"""Write transactions: outputs staged beside their targets, then renamed into place together.
 
-One file or several, a write is a :class:`Transaction`: all its outputs are staged first, then renamed into
-place together; when anything fails, the staged files are removed and every earlier file is left intact.
-:func:`write_atomic` joins the transaction opened by :func:`transaction` around it, or makes a transaction of
-its own. The rules, the same for the command line and the editor's exports:
-
-- only regular files are written: a folder, device node, FIFO or socket at the path is refused;
-- a symbolic link is followed: its target is replaced atomically and the link stays (a dangling link
-  creates its target; a link loop is refused);
-- an output that is the same file as an input, or as another output of the transaction, is refused;
-- a new file gets mode ``0o666 & ~umask``; a replaced file keeps its mode, and, when running as root, its
-  owner and group; an existing read-only file (no write permission for its owner) is refused;
-- with ``stdout="-"`` (the command line), an output named ``-`` goes to standard output, after the files.
-
-Reading has one rule here too: :func:`check_regular_file` refuses anything but a regular file before it is
-opened (a FIFO with no writer would block forever), and names a symlink loop as such.
+The rules are in :mod:`medialedit.core.files`; the path checks in :mod:`medialedit.core.files.paths`.
 """
 
 from __future__ import annotations
 
 import contextvars
-import errno
 import io
 import os
 import secrets
-import stat
 import sys
 import tempfile
 from collections.abc import Callable, Iterable, Iterator
@@ -33,16 +17,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO
 
-from medialedit.core.errors import MedialEditError
+from medialedit.core.files.paths import WriteError, _keys, _reason, _remove_quietly, _resolve, _set_mode
 
 #: The name that means standard output on the command line.
 STDOUT = "-"
 
 _CURRENT: contextvars.ContextVar[Transaction | None] = contextvars.ContextVar("medialedit_transaction", default=None)
-
-
-class WriteError(MedialEditError):
-    """An output cannot be written (refused path, missing folder, full disk); nothing new was written."""
 
 
 @dataclass
@@ -313,103 +293,6 @@ def write_text_atomic(
     return write_atomic(path, lambda f: f.write(data), inputs=inputs)
 
 
-def file_kind(mode: int) -> str:
-    """What a file is, in words, for messages.
-
-    Parameters
-    ----------
-    mode : int
-        The file's ``st_mode``.
-
-    Returns
-    -------
-    str
-        "a regular file", "a folder", "a FIFO", "a device node", "a socket" or "not a regular file".
-    """
-    if stat.S_ISREG(mode):
-        return "a regular file"
-    if stat.S_ISDIR(mode):
-        return "a folder"
-    if stat.S_ISFIFO(mode):
-        return "a FIFO"
-    if stat.S_ISCHR(mode) or stat.S_ISBLK(mode):
-        return "a device node"
-    if stat.S_ISSOCK(mode):
-        return "a socket"
-    return "not a regular file"
-
-
-def check_regular_file(path: str, error: type[Exception], *, what: str = "a file") -> os.stat_result:
-    """``os.stat(path)`` when ``path`` is a regular file, checked before anything opens it.
-
-    A FIFO with no writer would block an ``open`` forever, so the check uses only ``os.stat``.
-
-    Parameters
-    ----------
-    path : str
-        The file to read.
-    error : type
-        The :class:`~medialedit.core.errors.MedialEditError` subclass to raise.
-    what : str
-        What the file should be, for the message ("an image").
-
-    Returns
-    -------
-    os.stat_result
-        The file's status (its size, for example).
-
-    Raises
-    ------
-    MedialEditError
-        ``error`` with one line for a missing file, a symlink loop, a folder, FIFO, device or socket, or a
-        path that cannot be examined.
-    """
-    try:
-        st = os.stat(path)
-    except FileNotFoundError:
-        raise error(f"no such file: {path}") from None
-    except OSError as err:
-        if err.errno == errno.ELOOP:
-            raise error(f"{path}: symlink loop") from None
-        raise error(f"cannot read {path}: {err.strerror or err}") from None
-    if not stat.S_ISREG(st.st_mode):
-        raise error(f"{path} is {file_kind(st.st_mode)}, not {what}")
-    return st
-
-
-def _resolve(name: str, shown: str) -> tuple[str, os.stat_result | None]:
-    """The real path an output goes to and the file now there (``None``: a new file); refuses the rest."""
-    try:
-        old: os.stat_result | None = os.stat(name)
-    except FileNotFoundError:
-        old = None
-    except OSError as err:
-        raise WriteError(f"cannot write {shown}: {_reason(err)}") from None
-    if old is not None and not stat.S_ISREG(old.st_mode):
-        raise WriteError(f"cannot write {shown}: it is {file_kind(old.st_mode)}, not a regular file")
-    if old is not None and not old.st_mode & stat.S_IWUSR:
-        raise WriteError(f"cannot write {shown}: the file is read-only")
-    real = os.path.realpath(name)
-    folder = os.path.dirname(real)
-    if not os.path.isdir(folder):
-        shown_folder = os.path.dirname(name) or "."
-        raise WriteError(f"cannot write {shown}: folder {shown_folder} does not exist")
-    return real, old
-
-
-def _keys(name: str, real: str | None = None, old: os.stat_result | None = None) -> list[object]:
-    """What identifies a file: its resolved path and, when it exists, its device and inode."""
-    keys: list[object] = [os.path.normcase(real if real is not None else os.path.realpath(name))]
-    if old is None:
-        try:
-            old = os.stat(name)
-        except OSError:
-            old = None
-    if old is not None:
-        keys.append((old.st_dev, old.st_ino))
-    return keys
-
-
 def _stage(target: _Target, write: Callable[[BinaryIO], object]) -> None:
     folder = os.path.dirname(target.real)
     prefix = f".{os.path.basename(target.real)[:120]}."
@@ -432,30 +315,6 @@ def _stage(target: _Target, write: Callable[[BinaryIO], object]) -> None:
         _remove_quietly(tmp)
         target.tmp = None
         raise
-
-
-def _set_mode(fd: int, old: os.stat_result | None) -> None:
-    """A new file's mode from the umask; a replaced file's mode (and, as root, owner) from the old file."""
-    if old is None:
-        os.fchmod(fd, 0o666 & ~_umask())
-        return
-    if hasattr(os, "geteuid") and os.geteuid() == 0 and hasattr(os, "fchown"):
-        os.fchown(fd, old.st_uid, old.st_gid)
-    os.fchmod(fd, stat.S_IMODE(old.st_mode))
-
-
-def _umask() -> int:
-    """The process's umask, read without changing it where the system allows (Linux), else by setting it."""
-    try:
-        with open("/proc/self/status", encoding="ascii", errors="replace") as f:
-            for line in f:
-                if line.startswith("Umask:"):
-                    return int(line.split()[1], 8)
-    except (OSError, ValueError, IndexError):
-        pass
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
 
 
 def _backup(target: _Target) -> str | None:
@@ -492,17 +351,4 @@ def _to_stdout(data: bytes) -> None:
         sys.stdout.flush()
 
 
-def _reason(err: OSError) -> str:
-    if err.errno == errno.ELOOP:
-        return "symlink loop"
-    if err.errno == errno.ENOTDIR:
-        return "a part of the path is not a folder"
-    return err.strerror or str(err)
-
-
-def _remove_quietly(path: str) -> None:
-    try:
-        os.unlink(path)
-    except OSError:
-        pass
-
+__all__ = ["STDOUT", "Transaction", "WriteError", "transaction", "write_atomic", "write_text_atomic"]
