@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 from scipy import ndimage
 
 from medialedit.core.deform import cut_fragment, resolve_joint
+from medialedit.core.deform.thinning import THIN_TOLERANCE
 from medialedit.core.errors import FigureError, MedialEditError
 from medialedit.core.medial import build_skeleton
 from medialedit.core.raster import trace_boundary
@@ -71,7 +72,8 @@ def _check_one_rotation(skeleton, data) -> None:
     try:
         joint = resolve_joint(skeleton, j[0], j[1], t[0], t[1])
         cut = cut_fragment(skeleton, joint)
-        new = cut.result(angle)
+        new = cut.result(angle, thin=False)
+        kept = cut.result(angle)  # what an edit keeps: the same union, thinned
     except MedialEditError as err:
         assert str(err) and "\n" not in str(err)
         return
@@ -88,6 +90,10 @@ def _check_one_rotation(skeleton, data) -> None:
     expected = shapely.union_all([cut.rest, turned, cut.disk])
     assert new.is_valid
     assert new.symmetric_difference(expected).area <= 1e-3 * expected.area + 0.05 * cut.radius + 1e-3
+    # Thinning moves the outline by less than its tolerance (Hausdorff), and never changes the topology.
+    assert kept.is_valid
+    assert kept.hausdorff_distance(new) <= THIN_TOLERANCE + 1e-9
+    assert len(shapely.get_parts(kept)) == len(shapely.get_parts(new))
     build_skeleton(new).check()
 
 
