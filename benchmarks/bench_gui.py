@@ -11,6 +11,11 @@ process (``python -m benchmarks.bench_gui --photo PATH W H`` prints one JSON lin
 frame, a 30-degree bend from release until picture, outline and skeleton show it, the drag preview's frame rate
 and the process's VmRSS / VmHWM. Targets: 13 MP open <= 2 s, bend <= 1 s, preview >= 30 frames/s; 49 MP open
 <= 6 s, bend <= 3 s, resident memory <= 2.5 GB.
+
+The bend along a limb (issue 14): the horse at 3x (1.2 MP), the shoulder picked, an Alt+press on the foreleg
+at ``BEND_END``; the first move makes the bend's cut (once per drag); each frame is one mouse move about the
+joint (the core's ``BendCut.figure_at`` and the pieces' motions) plus a synchronous repaint of the preview (the
+picture's pieces moved and the outline). Target: <= 16 ms a frame.
 """
 
 from __future__ import annotations
@@ -37,6 +42,9 @@ PHOTO_ROWS = (
     ("49 MP", (8000, 6125), {"open": 6000.0, "bend": 3000.0, "rss": 2500.0}),
 )
 PHOTO_FRAMES = 40
+#: The bend row: the end point on the foreleg (at 1x), the scale (1.2 MP) and the frame target.
+BEND_END = (269.0, 235.0)
+BEND_SCALE = 3
 
 
 def _image(scale: int, folder: Path, ctx: Context) -> str:
@@ -118,6 +126,70 @@ def _measure(path: str, frames: int, scale: int) -> dict[str, float]:
         "dragmax": float(np.max(drag)),
         "release": release_ms,
     }
+
+
+def _measure_bend(path: str, frames: int, scale: int) -> dict[str, float]:
+    """The Alt+drag bend preview on the real window: the cut (first move), the frames, the release."""
+    from PySide6.QtCore import QPointF, QSettings, Qt
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QApplication
+
+    from medialedit.gui.window import MainWindow
+
+    app = QApplication.instance() or QApplication([])
+    window = MainWindow(QSettings(str(Path(tempfile.mkdtemp()) / "s.ini"), QSettings.Format.IniFormat))
+    window.resize(1280, 800)
+    window.show()
+
+    def wait() -> None:
+        while not window.idle:
+            app.processEvents()
+            time.sleep(0.0005)
+        app.processEvents()
+
+    window.open_path(path)
+    wait()
+    window.canvas.fit()
+    app.processEvents()
+    canvas, vp = window.canvas, window.canvas.viewport()
+    at = lambda x, y: canvas.mapFromScene(QPointF(x * scale, y * scale))  # noqa: E731
+    left, alt = Qt.MouseButton.LeftButton, Qt.KeyboardModifier.AltModifier
+    QTest.mouseClick(vp, left, Qt.KeyboardModifier.NoModifier, at(*JOINT))
+    cx, cy = (v / scale for v in window.model.selection.centre)
+    QTest.mousePress(vp, left, alt, at(*BEND_END))
+    t0 = time.perf_counter()
+    QTest.mouseMove(vp, at(BEND_END[0] + 3, BEND_END[1]))  # starts the bend: its cut, once per drag
+    vp.repaint()
+    cut_ms = (time.perf_counter() - t0) * 1000.0
+    links = window.model.chain.preview.cut.k
+    drag = []
+    for k in range(frames):
+        a = math.radians(30.0 * math.sin(2 * math.pi * (k + 1) / frames))
+        dx, dy = BEND_END[0] - cx, BEND_END[1] - cy
+        p = at(cx + dx * math.cos(a) + dy * math.sin(a), cy - dx * math.sin(a) + dy * math.cos(a))
+        t1 = time.perf_counter()
+        QTest.mouseMove(vp, p)
+        vp.repaint()
+        drag.append((time.perf_counter() - t1) * 1000.0)
+    QTest.mouseMove(vp, at(*_turned((cx, cy), BEND_END, 20.0)))
+    t1 = time.perf_counter()
+    QTest.mouseRelease(vp, left, alt, at(*_turned((cx, cy), BEND_END, 20.0)))
+    wait()
+    release_ms = (time.perf_counter() - t1) * 1000.0
+    applied = len(window.model.document.operations) == 1
+    window.undo_stack.setClean()
+    window.close()
+    window.deleteLater()
+    app.processEvents()
+    return {"cut": cut_ms, "links": links, "drag": float(np.median(drag)), "drag95": float(np.percentile(drag, 95)),
+            "dragmax": float(np.max(drag)), "release": release_ms, "applied": float(applied)}
+
+
+def _turned(centre: tuple[float, float], point: tuple[float, float], degrees: float) -> tuple[float, float]:
+    """``point`` turned about ``centre`` by ``degrees`` counter-clockwise on screen (y down)."""
+    a = math.radians(degrees)
+    dx, dy = point[0] - centre[0], point[1] - centre[1]
+    return centre[0] + dx * math.cos(a) + dy * math.sin(a), centre[1] - dx * math.sin(a) + dy * math.cos(a)
 
 
 def _photo_png(size: tuple[int, int], folder: Path) -> str:
@@ -266,6 +338,23 @@ def run(ctx: Context) -> list[str]:
         "",
         f"Drag frame on the default example: {base['drag']:.2f} ms median, {base['drag95']:.2f} ms p95; "
         f"target <= {TARGET_MS:g} ms: **{verdict(base['drag95'], TARGET_MS)}** (judged on the p95).",
+    ]
+    bend = _measure_bend(_image(BEND_SCALE, folder, ctx), frames, BEND_SCALE)
+    h, w = ctx.mask(BEND_SCALE).shape
+    lines += [
+        "",
+        "### Bend preview (issue 14)",
+        "",
+        f"Alt+drag along the foreleg on the horse at {BEND_SCALE}x ({w} x {h}, {w * h / 1e6:.2f} MP), "
+        f"{bend['links']:.0f} links; the first move makes the cut (once per drag); a frame is one mouse move plus a "
+        f"synchronous repaint ({frames} frames, up to 30 deg about the joint); release until the window is idle.",
+        "",
+        *table(["pixels", "cut ms (first move)", "frame ms (median)", "frame p95", "frame max", "release ms"],
+               [[f"{w} x {h}", bend["cut"], bend["drag"], bend["drag95"], bend["dragmax"], bend["release"]]]),
+        "",
+        f"Bend preview frame at {w * h / 1e6:.1f} MP: {bend['drag']:.2f} ms median, {bend['drag95']:.2f} ms p95; "
+        f"target <= {TARGET_MS:g} ms: **{verdict(bend['drag95'], TARGET_MS)}** (judged on the p95)"
+        + ("" if bend["applied"] else "; the bend was NOT applied (the row measures nothing)") + ".",
     ]
     photo, verdicts = _photo_rows(ctx.quick)
     lines += [

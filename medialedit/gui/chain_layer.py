@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPainterPath, QTransform
+from shapely.geometry.base import BaseGeometry
+from shapely.geometry.polygon import orient
 
 from medialedit.gui import drawing
 from medialedit.gui.layers import cosmetic, draw_handles
@@ -27,19 +29,34 @@ CHAIN_LINE = QColor(255, 220, 0)
 JOINT_FILL = QColor(230, 30, 30)
 
 
+def union_path(*geoms: BaseGeometry) -> QPainterPath:
+    """One painter path covering the union of ``geoms``' polygons: each ring oriented (exteriors one way, holes
+    the other) under the non-zero winding rule, so overlapping pieces fill once and holes stay open."""
+    path = QPainterPath()
+    path.setFillRule(Qt.FillRule.WindingFill)
+    for geom in geoms:
+        for poly in getattr(geom, "geoms", [geom]):
+            if poly.geom_type != "Polygon" or poly.is_empty:
+                continue
+            poly = orient(poly, 1.0)
+            for ring in [poly.exterior, *poly.interiors]:
+                coords = np.asarray(ring.coords)[:-1, :2]
+                if len(coords) >= 3:
+                    path.addPolygon(drawing.ring_polygon(coords))
+                    path.closeSubpath()
+    return path
+
+
 class _ChainPaths:
     """The painter paths of one chain's pieces: the moving part, the first disk, and per frame G_1 .. G_n the
-    pieces it moves (link and far disk; the tip for the last)."""
+    piece it moves (a link with its far disk; the tip for the last)."""
 
     def __init__(self, chain: ChainCut) -> None:
         self.chain = chain
         self.moving = drawing.geometry_path(chain.moving)
         self.first_disk = drawing.geometry_path(chain.disks[0])
-        pieces: list[list[QPainterPath]] = []
-        for link, d in zip(chain.links, chain.disks[1:], strict=True):
-            pieces.append([drawing.geometry_path(link), drawing.geometry_path(d)])
-        pieces.append([drawing.geometry_path(chain.tip)])
-        self.pieces = pieces
+        pieces = [union_path(link, d) for link, d in zip(chain.links, chain.disks[1:], strict=True)]
+        self.pieces = [*pieces, drawing.geometry_path(chain.tip)]
 
 
 _CACHE: list[_ChainPaths | None] = [None]  # the chain drawn last (one drag at a time, on the UI thread)
@@ -95,11 +112,10 @@ def _draw_pieces(overlay: OverlayLayer, painter: QPainter, paths: _ChainPaths, f
     painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
     _draw_clipped(painter, pixmap, paths.first_disk, bounds)
     painter.restore()
-    for pieces, (m, t) in zip(paths.pieces, frames[1:], strict=True):
+    for path, (m, t) in zip(paths.pieces, frames[1:], strict=True):
         painter.save()
         painter.setTransform(affine_transform(m, t), True)
-        for path in pieces:
-            _draw_clipped(painter, pixmap, path, bounds)
+        _draw_clipped(painter, pixmap, path, bounds)
         painter.restore()
 
 

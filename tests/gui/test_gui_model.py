@@ -17,6 +17,7 @@ from PySide6.QtGui import QUndoStack
 from shapely.geometry import Polygon
 
 from medialedit.core.deform import Joint, choose_side, rotate_fragment, snap_joint
+from medialedit.core.deform.thinning import thinned
 from medialedit.core.edit import EditDocument, Rotation
 from medialedit.core.errors import DeformationError, MedialEditError
 from medialedit.core.medial import build_skeleton, prune
@@ -162,7 +163,7 @@ def test_drag_preview_follows_core_and_release_applies_the_same_rotation(model):
     # the core, called directly, gives the same new figure
     sk = build_skeleton(before)
     point = snap_joint(sk, *STEM)
-    expected = rotate_fragment(sk, Joint(point, choose_side(sk, point, *STEM_TIP)), angle)
+    expected = thinned(rotate_fragment(sk, Joint(point, choose_side(sk, point, *STEM_TIP)), angle))  # as apply
     assert same_figure(model.document.figure, expected)
     assert not same_figure(model.document.figure, before)
     assert model.document.operations == (rotation,)
@@ -186,7 +187,7 @@ def test_numeric_rotation_of_selected_side(model):
     rotation = model.picking.rotation(30.0)
     sk = model.document.skeleton
     joint = Joint(model.selection.point, model.selection.side)
-    expected = rotate_fragment(sk, joint, 30.0)
+    expected = thinned(rotate_fragment(sk, joint, 30.0))  # the document's union is thinned
     before = model.document
     built = apply_rotation(before, rotation, with_image=False)
     stack = QUndoStack()
