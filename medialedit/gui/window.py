@@ -4,6 +4,8 @@
   the unsaved-changes question;
 - :class:`~medialedit.gui.edit_control.EditController` (``window.edits``): rotations, drawn polygons,
   binarization, undo and redo; :class:`~medialedit.gui.edit_control.Renderer` draws missing pictures;
+- :class:`~medialedit.gui.status.StatusController` (``window.status``): the hint, remarks, progress and Cancel,
+  zoom and cursor;
 - :func:`~medialedit.gui.menus.make_actions`: menus, toolbar, shortcuts.
 
 Every operation that can take long runs as a job off the UI thread; one that lasts over half a second shows a
@@ -21,11 +23,8 @@ from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QGuiApplication, QUndoStack
 from PySide6.QtWidgets import (
     QDockWidget,
-    QLabel,
     QMainWindow,
     QMessageBox,
-    QProgressBar,
-    QPushButton,
     QScrollArea,
 )
 
@@ -41,6 +40,7 @@ from medialedit.gui.panel import EPS_STEPS_PER_PX, Panel
 from medialedit.gui.pictures import Pictures
 from medialedit.gui.signals import ModelSignals
 from medialedit.gui.state import Mode
+from medialedit.gui.status import StatusController
 
 HELP = (
     "Rotate mode: hover near the skeleton to see the joint a click picks; click to select it. "
@@ -50,20 +50,9 @@ HELP = (
     "Draw mode: click vertices, Backspace removes the last, Enter or a double click closes, Escape discards.\n\n"
     "Wheel zooms, middle button or space + drag pans, Ctrl+0 fits, Ctrl+1 shows 100 %. Alt+1 to Alt+5 toggle layers."
 )
-#: How long (seconds) a job runs before its progress bar and Cancel button show.
-PROGRESS_AFTER = 0.5
+
 #: The default window size, shrunk to fit the available screen.
 DEFAULT_SIZE = (1200, 800)
-HINTS = {
-    "start": "Open an image (Ctrl+O) or draw a polygon (Ctrl+N) to begin",
-    "draw": "Draw: click to add vertices, Backspace removes the last, Enter or double click closes, Escape discards",
-    "pick": "Rotate: click near the skeleton to pick a joint, or press on the figure and drag",
-    "bend": "Drag the figure to bend it at the joint (Shift snaps to 15 deg, Escape cancels), Alt+drag to bend "
-    "the limb up to the press; click elsewhere to pick another joint",
-    "reach-first": "Reach: click the first joint of the limb (the shoulder)",
-    "reach-second": "Reach: click the second joint further along the limb (the elbow); Escape starts again",
-    "reach-target": "Reach: move the mouse to place the limb's end, click to apply; Escape starts again",
-}
 
 
 class MainWindow(QMainWindow):
@@ -86,7 +75,12 @@ class MainWindow(QMainWindow):
         self.chains = ChainController(self)
         self.renderer = Renderer(self)
         make_actions(self)
-        self._make_status_bar()
+        self.status = StatusController(self)
+        # what the controllers and tests use, kept under the window's names
+        self.notice, self.hint, self.show_hint = self.status.notice, self.status.hint, self.status.show_hint
+        self.cancel_job, self.cancel_button = self.status.cancel_job, self.status.cancel_button
+        self.busy_bar, self.zoom_label = self.status.busy_bar, self.status.zoom_label
+        self.coord_label = self.status.coord_label
         self.setAcceptDrops(True)
         self.resize(*self.default_size())
         self._connect()
@@ -119,50 +113,25 @@ class MainWindow(QMainWindow):
         )
         self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.dock)
 
-    def _make_status_bar(self) -> None:
-        bar = self.statusBar()
-        self.coord_label = QLabel("")
-        self.coord_label.setMinimumWidth(self.fontMetrics().horizontalAdvance("x 0000.0  y 0000.0  ") + 8)
-        self.zoom_label = QLabel("100 %")
-        self.zoom_label.setToolTip("Zoom (Ctrl+0 fits, Ctrl+1 shows 100 %)")
-        self.busy_bar = QProgressBar()
-        self.busy_bar.setRange(0, 1000)
-        self.busy_bar.setMaximumWidth(160)
-        self.busy_bar.setTextVisible(True)
-        self.cancel_button = QPushButton("Cancel")
-        self.cancel_button.setToolTip("Stop this job: the document stays as it was")
-        self.cancel_button.clicked.connect(self.cancel_job)
-        for widget in (self.busy_bar, self.cancel_button):
-            policy = widget.sizePolicy()
-            policy.setRetainSizeWhenHidden(True)  # the canvas must not jump when the bar shows
-            widget.setSizePolicy(policy)
-            widget.setVisible(False)
-            bar.addPermanentWidget(widget)
-        bar.addPermanentWidget(self.zoom_label)
-        bar.addPermanentWidget(self.coord_label)
-        self._progress_timer = QTimer(self)
-        self._progress_timer.setInterval(50)
-        self._progress_timer.timeout.connect(self._update_progress)
-
     def _connect(self) -> None:
-        self.canvas.cursor_moved.connect(self._on_cursor)
+        self.canvas.cursor_moved.connect(self.status.on_cursor)
         self.canvas.rotation_requested.connect(self.edits.apply_rotation)
         self.canvas.polygon_closed.connect(self.edits.draw_polygon)
         self.canvas.failed.connect(self.show_error)
-        self.canvas.notice.connect(self._on_notice)
-        self.canvas.zoom_changed.connect(self._on_zoom)
-        self.statusBar().messageChanged.connect(self._on_message)
+        self.canvas.notice.connect(self.status.on_notice)
+        self.canvas.zoom_changed.connect(self.status.on_zoom)
+        self.statusBar().messageChanged.connect(self.status.on_message)
         for signal in (self.signals.selection_changed, self.signals.document_changed, self.signals.mode_changed):
             signal.connect(self.show_hint)
         self.signals.document_changed.connect(self.update_title)
-        self.signals.hover_changed.connect(self._on_hover)
-        self.signals.preview_changed.connect(self._on_preview)
+        self.signals.hover_changed.connect(self.status.on_hover)
+        self.signals.preview_changed.connect(self.status.on_preview)
         self.signals.layers_changed.connect(self._sync_layers)
         self.signals.document_changed.connect(self.update_actions)
         self.panel.apply_angle_requested.connect(self.edits.apply_angle)
         self.panel.binarize_requested.connect(self.edits.binarize)
         self.jobs.busy_changed.connect(self._on_busy)
-        self.jobs.active_changed.connect(self._on_active)
+        self.jobs.active_changed.connect(self.status.on_active)
         # bound methods, not lambdas: Qt disconnects them when the window goes (the stack signals as it is deleted)
         self.undo_stack.cleanChanged.connect(self._on_clean)
         self.undo_stack.indexChanged.connect(self._on_index)
@@ -219,27 +188,6 @@ class MainWindow(QMainWindow):
         self.statusBar().clearMessage()  # the mode's hint shows, for as long as the mode lasts
         self.show_hint()
 
-    def hint(self) -> str:
-        """What to do next, for the mode and state: the status bar's text when no remark is passing."""
-        m = self.model
-        if m.mode is Mode.DRAW:
-            return HINTS["draw"]
-        if m.document is None:
-            return HINTS["start"]
-        if m.mode is Mode.REACH:
-            return HINTS[f"reach-{m.chain.stage}"]
-        return HINTS["bend"] if m.selection is not None else HINTS["pick"]
-
-    def show_hint(self) -> None:
-        """Show the hint unless a remark (a notice, a status tip, a drag's angle) is showing."""
-        bar = self.statusBar()
-        if not bar.currentMessage() or bar.currentMessage() in HINTS.values():
-            bar.showMessage(self.hint())
-
-    def _on_message(self, text: str) -> None:
-        if not text:  # a remark has ended (a timeout, a status tip left): the hint comes back
-            QTimer.singleShot(0, self.show_hint)
-
     def update_actions(self) -> None:
         """Enable what can be done now (nothing that edits while a job is busy)."""
         has_doc = self.model.document is not None
@@ -263,64 +211,9 @@ class MainWindow(QMainWindow):
     def _on_index(self, _index: int) -> None:
         self.update_actions()
 
-    def _on_notice(self, text: str) -> None:
-        self.notice(text, 6000)
-
     def _on_busy(self, busy: bool) -> None:
         self.model.doc.busy = busy
         self.update_actions()
-
-    def _on_active(self, active: bool) -> None:
-        if active:
-            self._progress_timer.start()
-            self._update_progress()
-        else:
-            self._progress_timer.stop()
-            for widget in (self.busy_bar, self.cancel_button):
-                widget.setVisible(False)
-
-    def _update_progress(self) -> None:
-        """The progress of the current job: the bar at once, its title and Cancel after :data:`PROGRESS_AFTER`."""
-        job = self.jobs.current
-        if job is None:
-            return
-        self.busy_bar.setVisible(True)
-        if job.with_progress:
-            self.busy_bar.setRange(0, 1000)
-            self.busy_bar.setValue(int(round(1000 * job.fraction)))
-        else:
-            self.busy_bar.setRange(0, 0)  # no stages to report: a busy indicator
-        self.busy_bar.setFormat(f"{job.title} %p%" if job.title else "%p%")
-        self.busy_bar.setToolTip(job.title)
-        self.cancel_button.setVisible(job.elapsed >= PROGRESS_AFTER)
-
-    def cancel_job(self) -> None:
-        """Cancel the current job (the document stays as it was)."""
-        self.jobs.cancel()
-
-    def _on_preview(self) -> None:
-        p = self.model.preview
-        bar = self.statusBar()
-        if p is not None and not p.released:
-            cx, cy = p.cut.centre
-            bar.showMessage(
-                f"Turning {p.angle:.1f} deg around ({cx:.0f}, {cy:.0f}): release to apply, Shift snaps to 15 deg, "
-                "Escape cancels"
-            )
-        elif bar.currentMessage().startswith("Turning"):
-            bar.clearMessage()
-
-    def _on_hover(self) -> None:
-        """Say in the status bar when what is under the cursor cannot bend (a loop, a corner)."""
-        hover, bar = self.model.hover, self.statusBar()
-        refusal = "" if hover is None else hover.refusal
-        if refusal:
-            bar.showMessage(f"Not bendable: {refusal}")
-        elif bar.currentMessage().startswith("Not bendable"):
-            bar.clearMessage()
-
-    def _on_zoom(self, scale: float) -> None:
-        self.zoom_label.setText(f"{100.0 * scale:.0f} %")
 
     def _sync_layers(self) -> None:
         layers = self.model.view.layers
@@ -330,20 +223,7 @@ class MainWindow(QMainWindow):
                 widget.setChecked(layers[name])
                 widget.blockSignals(False)
 
-    def _on_cursor(self, x: float, y: float) -> None:
-        text = f"x {x:.1f}  y {y:.1f}"
-        picture = self.model.doc.image
-        if self.model.document is not None and picture is not None:
-            c, r = int(round(x)), int(round(y))
-            if 0 <= r < picture.shape[0] and 0 <= c < picture.shape[1]:
-                text += "  rgba(" + ", ".join(str(v) for v in picture.pixel(r, c)) + ")"
-        self.coord_label.setText(text)
-
     # ------------------------------------------------------------------ messages
-    def notice(self, text: str, ms: int = 0) -> None:
-        """A passing remark in the status bar (for ``ms`` milliseconds; 0: until the next one)."""
-        self.statusBar().showMessage(text, ms)
-
     def show_error(self, message: str) -> None:
         """A warning box with a one-line message."""
         QMessageBox.warning(self, APP_NAME, message)

@@ -23,7 +23,8 @@ from medialedit.gui import edits as edits_module
 from medialedit.gui.app import REPO_EXAMPLES
 from medialedit.gui.file_control import UNTITLED_DRAWING
 from medialedit.gui.state import Mode
-from medialedit.gui.window import HINTS, MainWindow
+from medialedit.gui.status import HINTS
+from medialedit.gui.window import MainWindow
 from tests.gui._gui import JOINT, TIP, drag, left, open_and_wait, view_point, wait_idle
 
 B = QMessageBox.StandardButton
