@@ -40,6 +40,7 @@ from medialedit.core.shape import (
     Figure,
     disk,
     normalize_figure,
+    piece_holding,
     point_segment_distance,
     polygonal_part,
     project_on_segments,
@@ -316,16 +317,26 @@ def split_at(
     closed_b = _polygon(np.vstack([arc_b, o[None]]))
     probe_pt = shapely.Point(probe)
     inside = [g for g in (closed_a, closed_b) if g.covers(probe_pt)]
+    moving: BaseGeometry = Polygon()
     if not inside:
-        inside = [min((closed_a, closed_b), key=lambda g: g.distance(probe_pt))]
-    chosen = min(inside, key=lambda g: g.area)
-    moving = polygonal_part(shapely.intersection(chosen, component))
+        # C1 and C2 on a hole's ring with the moving side away from the arc between them (the base of a
+        # peninsula into the hole): neither closed arc holds the probe; cut the component along the radii
+        ends = np.vstack([c1 + _RADIUS_OVERSHOOT * u1, o, c2 + _RADIUS_OVERSHOOT * u2])
+        moving = piece_holding(component, ends, probe_pt)
+        if moving.is_empty:  # the probe is outside the figure too (a stub shorter than the probe's reach)
+            inside = [min((closed_a, closed_b), key=lambda g: g.distance(probe_pt))]
+    if inside:
+        moving = polygonal_part(shapely.intersection(min(inside, key=lambda g: g.area), component))
     if moving.is_empty or moving.area <= 0.0:
         raise DeformationError(
             f"the cut at ({o[0]:.1f}, {o[1]:.1f}) cuts nothing off: pick another joint or side"
         )
     rest = polygonal_part(shapely.difference(figure, moving))
     return moving, rest, b
+
+
+#: How far (px) the radii O-C1, O-C2 are drawn past the tangent points when the component is cut along them.
+_RADIUS_OVERSHOOT = 1e-3
 
 
 def _locate(rings: list[np.ndarray], p: np.ndarray) -> tuple[int, float]:

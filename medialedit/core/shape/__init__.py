@@ -14,6 +14,7 @@ from medialedit.core.shape.figure import (
     figure_from_points,
     figure_rings,
     normalize_figure,
+    piece_holding,
     polygonal_part,
 )
 from medialedit.core.shape.geometry import (
@@ -39,6 +40,7 @@ __all__ = [
     "figure_from_points",
     "figure_rings",
     "normalize_figure",
+    "piece_holding",
     "point_segment_distance",
     "polygonal_part",
     "project_on_segments",

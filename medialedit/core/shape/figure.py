@@ -11,6 +11,7 @@ from typing import TypeAlias
 
 import numpy as np
 import shapely
+import shapely.ops
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
@@ -190,3 +191,25 @@ def _clean_ring(ring: np.ndarray) -> np.ndarray | None:
     or None when fewer than three vertices remain."""
     pts = clean_ring(ring, tolerance=1e-12)
     return pts if len(pts) >= 3 else None
+
+
+def piece_holding(polygon: BaseGeometry, line: np.ndarray, probe: shapely.Point) -> BaseGeometry:
+    """The piece of ``polygon`` cut along a polyline that holds ``probe``.
+
+    Parameters
+    ----------
+    polygon : Polygon
+        The region to cut.
+    line : (k, 2) array
+        The polyline, in pixels; its ends should lie just outside the region.
+    probe : shapely Point
+        A point of the wanted piece.
+
+    Returns
+    -------
+    Polygon or MultiPolygon
+        The smallest piece that covers ``probe``, or an empty ``Polygon`` when none does.
+    """
+    cut = shapely.ops.split(polygon, shapely.LineString(np.asarray(line, dtype=float)))
+    holding = [g for g in shapely.get_parts(cut) if isinstance(g, Polygon) and g.covers(probe)]
+    return polygonal_part(min(holding, key=lambda g: g.area)) if holding else Polygon()

@@ -130,8 +130,6 @@ def test_a_peninsula_into_a_hole_is_cut_wherever_the_hole_ring_starts(start, fli
         assert rest.symmetric_difference(figure.difference(box(40, 40, 60, 60))).area < 1e-9
 
 
-@pytest.mark.xfail(strict=True, reason="split_at bug: the probe of the base side lies in neither closed arc, and the "
-                   "tie of distances picks the tip (reported to the lead, issue 9 item 6)")
 def test_the_base_side_of_a_peninsula_into_a_hole_moves_everything_but_the_tip():
     figure = Polygon(_OUTER, [_HOLE])
     c1, c2 = np.array([40.0, 40.0]), np.array([40.0, 60.0])
