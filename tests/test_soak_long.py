@@ -41,6 +41,8 @@ pytestmark = [pytest.mark.soak, pytest.mark.slow]
 
 HAND = Path(__file__).resolve().parents[1] / "examples" / "hand.png"
 FULL = os.environ.get("MEDIALEDIT_LONG", "") == "full"
+#: The random session's seed (another one: MEDIALEDIT_LONG_SEED=99).
+SEED = int(os.environ.get("MEDIALEDIT_LONG_SEED", "12"))
 ROTATIONS = 1000 if FULL else 250
 TURNS = 2000 if FULL else 400
 WINDOW = 50
@@ -81,7 +83,7 @@ def session():
     """One long random session: the document and what was measured on the way."""
     doc = EditDocument.from_image(HAND)
     rss0 = _rss_mb()
-    rng = np.random.default_rng(12)
+    rng = np.random.default_rng(SEED)
     vertices, seconds, digests = [], [], []
     refused = 0
     while len(vertices) < ROTATIONS:
