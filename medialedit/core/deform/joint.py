@@ -16,6 +16,7 @@ References
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -261,9 +262,10 @@ def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, 
         return Joint(first, side)
     nodes = np.asarray(skeleton.nodes, dtype=float)
     d = np.hypot(nodes[:, 0] - x, nodes[:, 1] - y)
-    order = [int(k) for k in np.argsort(d) if d[k] <= snap and int(k) != first.node]
-    candidates = [skeleton.nearest_point(nodes[k, 0], nodes[k, 1], snap=1e-9) for k in order]
-    candidates.append(skeleton.nearest_point(x, y, snap=0.0))
+    radius = np.asarray(skeleton.node_radius, dtype=float)
+    order = [int(k) for k in np.argsort(d) if d[k] <= snap and int(k) != first.node and radius[k] >= MIN_JOINT_RADIUS]
+    # made one at a time, nearest first: most searches end at the first candidate
+    candidates = itertools.chain((skeleton.node_point(k) for k in order), (skeleton.nearest_point(x, y, snap=0.0),))
     fallback = Joint(first, side)
     for point in candidates:
         if point.r < MIN_JOINT_RADIUS:
