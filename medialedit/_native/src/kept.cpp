@@ -101,26 +101,11 @@ double segment_distance(double px, double py, const double* s) {
 
 // The middle of a parabolic piece p -> q (focus f, directrix s0 -> s1): voronoi._interior_points.
 void arc_middle(const double* p, const double* q, const double* f, const double* seg, double* mid) {
-    double dx = seg[2] - seg[0], dy = seg[3] - seg[1];
-    const double len = std::hypot(dx, dy);
-    dx /= len;
-    dy /= len;
-    double nx = -dy, ny = dx;
-    const double rx = f[0] - seg[0], ry = f[1] - seg[1];
-    double h = rx * nx + ry * ny;
-    if (h < 0) {
-        nx = -nx;
-        ny = -ny;
-    }
-    h = std::abs(h);
-    const double t = rx * dx + ry * dy;
-    const double ox = seg[0] + t * dx, oy = seg[1] + t * dy;
-    const double xa = (p[0] - ox) * dx + (p[1] - oy) * dy;
-    const double xb = (q[0] - ox) * dx + (q[1] - oy) * dy;
-    const double x = 0.5 * (xa + xb);
-    const double y = (x * x + h * h) / (2 * h);
-    mid[0] = ox + x * dx + y * nx;
-    mid[1] = oy + x * dy + y * ny;
+    const ParabolaFrame fr = parabola_frame(f, seg);
+    const double x = 0.5 * (fr.along(p) + fr.along(q));
+    const double y = (x * x + fr.h * fr.h) / (2 * fr.h);
+    mid[0] = fr.ox + x * fr.dx + y * fr.nx;
+    mid[1] = fr.oy + x * fr.dy + y * fr.ny;
 }
 
 struct Kept {

@@ -4,6 +4,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -49,5 +50,32 @@ py::array_t<std::int8_t> locate(const IntArray& a, const IntArray& b,
 
 // Pairs (i < j) of closed boxes lo[i]..hi[i] that overlap or touch, sorted by (i, j).
 py::tuple box_pairs(const IntArray& lo, const IntArray& hi);
+
+// The local frame of a parabola with focus f and directrix seg (x0, y0, x1, y1), step for step as
+// medial.voronoi.parabola_frame: the foot (ox, oy) of the focus on the directrix, the directrix's unit direction
+// (dx, dy), the unit normal towards the focus (nx, ny) and the focus's distance h. A point at local abscissa x
+// on the parabola has ordinate (x^2 + h^2) / (2 h).
+struct ParabolaFrame {
+    double ox, oy, dx, dy, nx, ny, h;
+    double along(const double* p) const { return (p[0] - ox) * dx + (p[1] - oy) * dy; }
+};
+
+inline ParabolaFrame parabola_frame(const double* f, const double* seg) {
+    double dx = seg[2] - seg[0], dy = seg[3] - seg[1];
+    const double len = std::hypot(dx, dy);
+    dx /= len;
+    dy /= len;
+    double nx = -dy, ny = dx;
+    const double rx = f[0] - seg[0], ry = f[1] - seg[1];
+    double h = rx * nx + ry * ny;
+    if (h < 0) {
+        nx = -nx;
+        ny = -ny;
+    }
+    h = std::abs(h);
+    const double t = rx * dx + ry * dy;
+    const double ox = seg[0] + t * dx, oy = seg[1] + t * dy;
+    return ParabolaFrame{ox, oy, dx, dy, nx, ny, h};
+}
 
 }  // namespace medialedit

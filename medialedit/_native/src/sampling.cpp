@@ -53,22 +53,9 @@ void split_corners(Input& in, const std::int64_t* psites) {
 // parabola_frame and sample_arcs of one arc p0 -> p1 (focus f, directrix seg): appends its samples to out.
 void sample_arc(const double* p0, const double* p1, const double* f, const double* seg, double tol,
                 std::vector<double>& out) {
-    double dx = seg[2] - seg[0], dy = seg[3] - seg[1];
-    const double len = std::hypot(dx, dy);
-    dx /= len;
-    dy /= len;
-    double nx = -dy, ny = dx;
-    const double rx = f[0] - seg[0], ry = f[1] - seg[1];
-    double h = rx * nx + ry * ny;
-    if (h < 0) {
-        nx = -nx;
-        ny = -ny;
-    }
-    h = std::abs(h);
-    const double t = rx * dx + ry * dy;
-    const double ox = seg[0] + t * dx, oy = seg[1] + t * dy;
-    const double xa = (p0[0] - ox) * dx + (p0[1] - oy) * dy;
-    const double xb = (p1[0] - ox) * dx + (p1[1] - oy) * dy;
+    const ParabolaFrame fr = parabola_frame(f, seg);
+    const double ox = fr.ox, oy = fr.oy, dx = fr.dx, dy = fr.dy, nx = fr.nx, ny = fr.ny, h = fr.h;
+    const double xa = fr.along(p0), xb = fr.along(p1);
     const double m = std::max(1.0, std::ceil(std::abs(xb - xa) / std::sqrt(8.0 * h * tol)));
     const auto mi = static_cast<std::int64_t>(m);
     out.push_back(p0[0]);
