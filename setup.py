@@ -15,7 +15,9 @@ import sys
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
-SOURCES = ["voronoi.cpp", "kept.cpp", "funnel.cpp", "chains.cpp", "sampling.cpp", "pairs.cpp", "module.cpp"]
+SOURCES = [
+    "voronoi.cpp", "kept.cpp", "funnel.cpp", "loops.cpp", "chains.cpp", "sampling.cpp", "pairs.cpp", "module.cpp",
+]
 HEADERS = ["native.hpp", "diagram.hpp"]
 SOURCE_DIR = os.path.join("medialedit", "_native", "src")
 

@@ -31,6 +31,14 @@ def closed_paths(
 ) -> tuple[np.ndarray, np.ndarray]:
     """((P, 2) points, (K + 1,) offsets): the shortest closed path of every corridor."""
 
+def corridor_loops(
+    points: np.ndarray, offsets: np.ndarray, white: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, bool, np.ndarray]:
+    """(loop points (L, 2), loop offsets, loop path, loop sign, boxes (B, 4), box path, certified, hole owners):
+    the loops of area of every closed path, the boxes of what each lost, whether no lattice point lies on two
+    loops (nor twice on one) and no path gave two loops, and then the outer loop of every hole (-1 for none and
+    for the outer loops; empty when not certified)."""
+
 def chains(
     n_vertices: int, pieces: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -17,6 +17,10 @@ PYBIND11_MODULE(_core, m) {
           "corridors(padded) -> (bs, ws, table): the portals of every corridor of a padded 0/1 mask.");
     m.def("closed_paths", &medialedit::closed_paths, py::arg("bflat"), py::arg("wflat"), py::arg("wp"),
           py::arg("table"), "closed_paths(bflat, wflat, wp, table) -> (points, offsets): each corridor's funnel.");
+    m.def("corridor_loops", &medialedit::corridor_loops, py::arg("points"), py::arg("offsets"), py::arg("white"),
+          "corridor_loops(points, offsets, white) -> (loop points, loop offsets, loop path, loop sign, boxes, box "
+          "path, certified, hole owners): the loops of area of every closed path, the boxes of what each lost, and "
+          "when the loops share no lattice point, the outer loop of every hole.");
     m.def("skeleton_graph", &medialedit::skeleton_graph, py::arg("vertices"), py::arg("pieces"),
           py::arg("piece_sites"), py::arg("curved"), py::arg("a"), py::arg("b"), py::arg("scale"),
           py::arg("sample_tol"),

@@ -24,6 +24,11 @@ py::tuple corridors(const ByteArray& padded);
 // The shortest closed path (funnel) of every corridor.
 py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_t wp, const IntArray& table);
 
+// The loops of area of every closed path (cleaned, split where it touches itself), the boxes of what was cut
+// off, whether the loops share no lattice point and each path gave one loop at most, and then the outer loop of
+// every hole (white: one white point of each path, in image coordinates).
+py::tuple corridor_loops(const IntArray& points, const IntArray& offsets, const IntArray& white);
+
 // The chains of pieces a[q] -> b[q] (the walk of chains(), for C++ callers).
 struct ChainResult {
     std::vector<std::int64_t> node_vertex, edge_nodes, order, offsets;

@@ -25,8 +25,18 @@ for the skeleton, and 10^5 tiny holes took 47 s and 3 GB. So the holes are ranke
 but the largest :data:`MAX_HOLES` are filled before tracing (ties: the first in reading order stays); their
 pixels are counted in :attr:`Boundary.filled_pixels` and their number in :attr:`Boundary.holes_filled`.
 
-Cost: numpy passes over the mask find the two-coloured horizontal edges (one per ring at least); the Python
-walk and funnel then touch only the corridors, so they grow with the boundary length, not the area.
+Validity: a hole goes to the smallest outer loop that strictly holds a white point of its corridor (that point
+lies in the hole's component of the background, which no shortest path of another component's corridor
+encloses). When no lattice point lies on two loops or twice on one and no corridor gave two loops (the native
+core checks every lattice point of every side), the polygons are valid as they are and GEOS's validity test is
+skipped: each loop is a simple ring (a shortest path can meet itself only at lattice points, where its
+corridor pinches), every hole lies inside its outer loop and touches nothing, and outer loops meet nowhere, so
+no interior is cut and no two polygons overlap (the tests compare with GEOS on random masks). Otherwise
+GEOS tests each polygon and a shapely overlay repairs what touches along a segment.
+
+Cost: numpy passes over the mask find the two-coloured horizontal edges (one per ring at least); the walk,
+the funnel and the loops then touch only the corridors (natively on the native core), so they grow with the
+boundary length, not the area.
 """
 
 from __future__ import annotations
@@ -41,7 +51,8 @@ from shapely.geometry import MultiPolygon, Polygon
 
 from medialedit.core.errors import FigureError
 from medialedit.core.raster import lattice as _lattice
-from medialedit.core.raster.loops import corridor_loops
+from medialedit.core.raster.owners import Loop, owners_by_labels, owners_by_white_points
+from medialedit.core.raster.traced import TracedLoops, traced_loops
 from medialedit.core.shape import Figure, clean_ring, polygonal_part
 
 #: The most holes a traced figure keeps; the smallest beyond these are filled (see the module docstring).
@@ -120,20 +131,24 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
     wp = w + 2
     padded = np.zeros((h + 2, wp), dtype=np.uint8)
     padded[1:-1, 1:-1] = arr.astype(bool, copy=False)
-    bflat, wflat, corridors = _lattice.walk_corridors(padded)
+    bflat, wflat, table = _lattice.corridor_table(padded)
     holes_filled = hole_pixels = 0
-    if sum(1 for c in corridors if not c[2]) > max_holes:
+    if np.count_nonzero(table[:, 2] == 0) > max_holes:
         holes_filled, hole_pixels = _fill_smallest_holes(padded, max(0, int(max_holes)))
-        bflat, wflat, corridors = _lattice.walk_corridors(padded)
-    shells, holes, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, corridors)
-
-    if not shells:
+        bflat, wflat, table = _lattice.corridor_table(padded)
+    traced, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, table)
+    if not np.any(traced.sign > 0):
         raise FigureError(
             "the figure has no part of non-zero width (only isolated pixels or one-pixel lines); "
             "upsample the image to keep thin parts"
         )
-    figure, repaired = _assemble(shells, holes, padded)
-    shapely.prepare(figure)
+    if traced.owner is not None:
+        parts = traced.polygons()
+        figure, repaired = (parts[0] if len(parts) == 1 else shapely.multipolygons(parts)), False
+    else:
+        shells, holes, split = _loops(traced, table, wflat)
+        figure, repaired = _assemble(shells, holes, padded, split=split)
+        parts = shapely.get_parts(figure)
     if repaired:
         # An overlay joined or cut rings: count over every corridor point.
         dropped, filled = _count_exact(figure, bflat, wflat, [(0, len(bflat), None)], wp)
@@ -141,12 +156,11 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
         dropped, filled = _count_exact(figure, bflat, wflat, partial, wp)
         dropped += _count_unique(bflat, dropped_whole)
         filled += _count_unique(wflat, filled_whole)
-    parts = shapely.get_parts(figure)
     return Boundary(
         figure=figure,
         dropped_pixels=dropped,
         components=len(parts),
-        holes=int(sum(len(p.interiors) for p in parts)),
+        holes=int(shapely.get_num_interior_rings(parts).sum()),
         filled_pixels=filled + hole_pixels,
         holes_filled=holes_filled,
     )
@@ -166,60 +180,70 @@ def _fill_smallest_holes(padded: np.ndarray, keep: int) -> tuple[int, int]:
     return int(len(order) - min(keep, len(order))), int(sizes[fill].sum())
 
 
-Loop = tuple[np.ndarray, int]  # a ring's (m, 2) vertices, and a black point of the component it belongs to
-Corridor = _lattice.Corridor  # (first portal, end, outer, a black point of it)
 
 
-def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: list[Corridor]) -> tuple[
-    list[Loop], list[Loop], list[tuple[int, int, list]], list[tuple[int, int]], list[tuple[int, int]]
+def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, table: np.ndarray) -> tuple[
+    TracedLoops, list[tuple[int, int, list]], list[tuple[int, int]], list[tuple[int, int]]
 ]:
-    """The shortest closed path of every corridor, as loops of area: (outer loops, hole loops, portal ranges of
-    corridors that lost something and where, ranges of outer corridors without any area, ranges of hole
+    """The shortest closed path of every corridor, as loops of area (:class:`TracedLoops`), and (portal ranges
+    of corridors that lost something and where, ranges of outer corridors without any area, ranges of hole
     corridors without any area)."""
+    first, end, outer = table[:, 0], table[:, 1], table[:, 2] != 0
+    wy, wx = np.divmod(wflat[first], wp)
+    traced = traced_loops(_lattice.closed_paths(bflat, wflat, wp, table), np.stack([wx - 1, wy - 1], axis=1))
+    k = len(table)
+    # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole (all filled).
+    empty = np.bincount(traced.path, minlength=k) == 0
+    dropped_whole = list(zip(first[empty & outer].tolist(), end[empty & outer].tolist(), strict=True))
+    filled_whole = list(zip(first[empty & ~outer].tolist(), end[empty & ~outer].tolist(), strict=True))
+    partial: list[tuple[int, int, list]] = []
+    if len(traced.box_path):
+        cuts = np.flatnonzero(np.diff(traced.box_path)) + 1
+        starts = np.concatenate(([0], cuts)).tolist()
+        stops = np.concatenate((cuts, [len(traced.box_path)])).tolist()
+        boxes = traced.boxes.tolist()
+        for a, b in zip(starts, stops, strict=True):
+            c = int(traced.box_path[a])
+            if not empty[c]:
+                partial.append((int(first[c]), int(end[c]), [tuple(x) for x in boxes[a:b]]))
+    return traced, partial, dropped_whole, filled_whole
+
+
+def _loops(traced: TracedLoops, table: np.ndarray, wflat: np.ndarray) -> tuple[list[Loop], list[Loop], bool]:
+    """(outer loops, hole loops, whether some corridor gave more than one loop), each loop with the black point
+    of its corridor and a white one."""
     shells: list[Loop] = []
     holes: list[Loop] = []
-    partial: list[tuple[int, int, list]] = []
-    dropped_whole: list[tuple[int, int]] = []
-    filled_whole: list[tuple[int, int]] = []
-    paths = _lattice.closed_paths(bflat, wflat, wp, corridors)
-    for (first, end, outer, b), (loops, signs, lost) in zip(corridors, corridor_loops(paths), strict=True):
-        if not loops:
-            # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole
-            # (all its pixels filled).
-            (dropped_whole if outer else filled_whole).append((first, end))
-            continue
-        if lost:
-            partial.append((first, end, lost))
-        for loop, sign in zip(loops, signs, strict=True):
-            (shells if sign > 0 else holes).append((loop, b))
-    return shells, holes, partial, dropped_whole, filled_whole
+    for i, (c, sign) in enumerate(zip(traced.path.tolist(), traced.sign.tolist(), strict=True)):
+        (shells if sign > 0 else holes).append((traced.loop(i), int(table[c, 3]), int(wflat[table[c, 0]])))
+    split = bool(np.any(np.diff(traced.path) == 0))
+    return shells, holes, split
 
 
 def _assemble(
     shells: list[Loop],
     holes: list[Loop],
     padded: np.ndarray,
+    *,
+    split: bool,
 ) -> tuple[Figure, bool]:
     """Polygons from outer loops (counter-clockwise) and hole loops (clockwise), and whether a shapely
     overlay had to repair them.
 
     A hole belongs to the 8-connected component of the black points on its corridor; within a component
     with several outer loops (it touches itself at a point), to the smallest one that contains it.
+
     """
     members: list[list[np.ndarray]] = [[] for _ in shells]
     if holes and len(shells) == 1:
-        members[0] = [loop for loop, _ in holes]
+        members[0] = [loop for loop, _, _ in holes]
     elif holes:
-        labels = ndimage.label(padded, structure=np.ones((3, 3), dtype=bool))[0].ravel()
-        by_component: dict[int, list[int]] = {}
-        for i, (_, point) in enumerate(shells):
-            by_component.setdefault(int(labels[point]), []).append(i)
-        for loop, point in holes:
-            candidates = by_component.get(int(labels[point]), [])
-            if len(candidates) == 1:
-                members[candidates[0]].append(loop)
-            elif candidates:
-                members[_smallest_container(loop, [shells[i][0] for i in candidates], candidates)].append(loop)
+        owners = None if split else owners_by_white_points(shells, holes, padded.shape[1])
+        if owners is None:
+            owners = owners_by_labels(shells, holes, padded)
+        for (loop, _, _), owner in zip(holes, owners, strict=True):
+            if owner >= 0:
+                members[owner].append(loop)
     polys = _polygons(shells, members)
     repaired = False
     parts = []
@@ -246,7 +270,7 @@ def _polygons(shells: list[Loop], members: list[list[np.ndarray]]) -> np.ndarray
     """All polygons (shell, its holes) at once, as an array of shapely Polygons."""
     rings: list[np.ndarray] = []
     owner: list[int] = []
-    for i, ((shell, _), member) in enumerate(zip(shells, members, strict=True)):
+    for i, ((shell, _, _), member) in enumerate(zip(shells, members, strict=True)):
         rings.append(shell)
         rings.extend(member)
         owner.extend([i] * (1 + len(member)))
@@ -255,16 +279,6 @@ def _polygons(shells: list[Loop], members: list[list[np.ndarray]]) -> np.ndarray
         np.concatenate(rings).astype(np.float64), indices=np.repeat(np.arange(len(rings)), sizes)
     )
     return shapely.polygons(ring_geoms, indices=np.asarray(owner, dtype=np.int64))
-
-
-def _smallest_container(loop: np.ndarray, outers: list[np.ndarray], ids: list[int]) -> int:
-    hole = Polygon(loop)
-    best, best_area = ids[0], np.inf
-    for outer, i in zip(outers, ids, strict=True):
-        poly = Polygon(outer)
-        if poly.area < best_area and poly.covers(hole):
-            best, best_area = i, poly.area
-    return best
 
 
 def _tidy(geom: Figure) -> Figure:
@@ -300,10 +314,12 @@ def _count_exact(
     the places where its path lost something of zero width."""
     if not ranges:
         return 0, 0
-    xs, ys = _unique_xy(_gather(bflat, ranges, wp), wp)
-    dropped = len(xs) - int(np.count_nonzero(shapely.intersects_xy(figure, xs, ys)))
-    xs, ys = _unique_xy(_gather(wflat, ranges, wp), wp)
-    filled = int(np.count_nonzero(shapely.contains_xy(figure, xs, ys)))
+    bxs, bys = _unique_xy(_gather(bflat, ranges, wp), wp)
+    wxs, wys = _unique_xy(_gather(wflat, ranges, wp), wp)
+    if len(bxs) + len(wxs) > 256:  # preparing (an index of the rings) pays off only for many points
+        shapely.prepare(figure)
+    dropped = len(bxs) - int(np.count_nonzero(shapely.intersects_xy(figure, bxs, bys)))
+    filled = int(np.count_nonzero(shapely.contains_xy(figure, wxs, wys)))
     return dropped, filled
 
 
@@ -325,7 +341,12 @@ def _gather(flat: np.ndarray, ranges: Sequence[tuple[int, int, list | None]], wp
 
 
 def _count_unique(flat: np.ndarray, ranges: list[tuple[int, int]]) -> int:
-    return int(len(np.unique(np.concatenate([flat[a:b] for a, b in ranges])))) if ranges else 0
+    if not ranges:
+        return 0
+    lo, hi = np.array(ranges, dtype=np.int64).T
+    sizes = hi - lo
+    idx = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes - lo, sizes)
+    return int(len(np.unique(flat[idx])))
 
 
 def _unique_xy(flat: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray]:

@@ -89,8 +89,27 @@ def walk_corridors(padded: np.ndarray) -> tuple[np.ndarray, np.ndarray, list[Cor
     return np.asarray(bl, dtype=np.int64), np.asarray(wl, dtype=np.int64), corridors
 
 
+def corridor_table(padded: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`walk_corridors` with the corridors as one (K, 4) int64 array (first portal, end, outer, black point).
+
+    Parameters
+    ----------
+    padded : numpy.ndarray
+        (H + 2, W + 2) uint8 mask, 1 = black, with one background pixel all round.
+
+    Returns
+    -------
+    tuple
+        ``(bs, ws, table)``: the portals' black and white ends and the corridors' table.
+    """
+    if _native.core is not None:
+        return _native.core.corridors(np.ascontiguousarray(padded, dtype=np.uint8))
+    bs, ws, corridors = walk_corridors(padded)
+    return bs, ws, np.array(corridors, dtype=np.int64).reshape(-1, 4)
+
+
 def closed_paths(
-    bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: list[Corridor]
+    bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: list[Corridor] | np.ndarray
 ) -> list[list[tuple[int, int]]] | FlatPaths:
     """The shortest closed path of every corridor (:func:`shortest_closed_path`), in image coordinates.
 
@@ -100,8 +119,8 @@ def closed_paths(
         (n,) int64 flat indices of the black and white ends of the portals (as :func:`walk_corridors` gives).
     wp : int
         Row length of the padded mask.
-    corridors : list of Corridor
-        Each corridor's portal range, kind and black point.
+    corridors : list of Corridor, or (K, 4) int array
+        Each corridor's portal range, kind and black point (as :func:`corridor_table` gives them).
 
     Returns
     -------
@@ -110,8 +129,10 @@ def closed_paths(
         core; :func:`~medialedit.core.raster.loops.ring_loops` takes either.
     """
     if _native.core is not None:
-        table = np.array(corridors, dtype=np.int64).reshape(-1, 4)
+        table = np.asarray(corridors, dtype=np.int64).reshape(-1, 4)
         return _native.core.closed_paths(bflat, wflat, wp, table)
+    if isinstance(corridors, np.ndarray):
+        corridors = [(f, e, bool(o), b) for f, e, o, b in corridors.tolist()]
     # Padded flat index -> image (x, y), for all portals at once (the padding shifts by one).
     by, bx = np.divmod(bflat, wp)
     wy, wx = np.divmod(wflat, wp)
