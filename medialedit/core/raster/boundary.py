@@ -183,29 +183,28 @@ def _fill_smallest_holes(padded: np.ndarray, keep: int) -> tuple[int, int]:
 
 
 def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, table: np.ndarray) -> tuple[
-    TracedLoops, list[tuple[int, int, list]], list[tuple[int, int]], list[tuple[int, int]]
+    TracedLoops, list[tuple[int, int, list]], tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]
 ]:
     """The shortest closed path of every corridor, as loops of area (:class:`TracedLoops`), and (portal ranges
-    of corridors that lost something and where, ranges of outer corridors without any area, ranges of hole
-    corridors without any area)."""
+    of corridors that lost something and where, (starts, ends) of the portal ranges of outer corridors without
+    any area, the same of hole corridors without any area)."""
     first, end, outer = table[:, 0], table[:, 1], table[:, 2] != 0
     wy, wx = np.divmod(wflat[first], wp)
     traced = traced_loops(_lattice.closed_paths(bflat, wflat, wp, table), np.stack([wx - 1, wy - 1], axis=1))
     k = len(table)
     # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole (all filled).
     empty = np.bincount(traced.path, minlength=k) == 0
-    dropped_whole = list(zip(first[empty & outer].tolist(), end[empty & outer].tolist(), strict=True))
-    filled_whole = list(zip(first[empty & ~outer].tolist(), end[empty & ~outer].tolist(), strict=True))
+    dropped_whole = (first[empty & outer], end[empty & outer])
+    filled_whole = (first[empty & ~outer], end[empty & ~outer])
     partial: list[tuple[int, int, list]] = []
-    if len(traced.box_path):
-        cuts = np.flatnonzero(np.diff(traced.box_path)) + 1
+    keep = ~empty[traced.box_path]
+    if keep.any():
+        box_path, boxes = traced.box_path[keep], traced.boxes[keep].tolist()
+        cuts = np.flatnonzero(np.diff(box_path)) + 1
         starts = np.concatenate(([0], cuts)).tolist()
-        stops = np.concatenate((cuts, [len(traced.box_path)])).tolist()
-        boxes = traced.boxes.tolist()
-        for a, b in zip(starts, stops, strict=True):
-            c = int(traced.box_path[a])
-            if not empty[c]:
-                partial.append((int(first[c]), int(end[c]), [tuple(x) for x in boxes[a:b]]))
+        stops = np.concatenate((cuts, [len(box_path)])).tolist()
+        for a, b, c in zip(starts, stops, box_path[starts].tolist(), strict=True):
+            partial.append((int(first[c]), int(end[c]), [tuple(x) for x in boxes[a:b]]))
     return traced, partial, dropped_whole, filled_whole
 
 
@@ -340,13 +339,21 @@ def _gather(flat: np.ndarray, ranges: Sequence[tuple[int, int, list | None]], wp
     return np.concatenate(chunks)
 
 
-def _count_unique(flat: np.ndarray, ranges: list[tuple[int, int]]) -> int:
-    if not ranges:
-        return 0
-    lo, hi = np.array(ranges, dtype=np.int64).T
+def _count_unique(flat: np.ndarray, ranges: tuple[np.ndarray, np.ndarray]) -> int:
+    """Distinct points of ``flat`` over the portal ranges ``starts[i]:ends[i]``."""
+    lo, hi = ranges
     sizes = hi - lo
+    if not sizes.sum():
+        return 0
     idx = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes - lo, sizes)
-    return int(len(np.unique(flat[idx])))
+    points = flat[idx]
+    base = int(points.min())
+    span = int(points.max()) - base + 1
+    if span > 64 * len(points):  # scattered: sorting is cheaper than a bitmap of the span
+        return int(len(np.unique(points)))
+    marks = np.zeros(span, dtype=bool)
+    marks[points - base] = True
+    return int(np.count_nonzero(marks))
 
 
 def _unique_xy(flat: np.ndarray, wp: int) -> tuple[np.ndarray, np.ndarray]:
