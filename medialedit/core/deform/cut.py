@@ -41,7 +41,6 @@ from medialedit.core.shape import (
     disk,
     normalize_figure,
     piece_holding,
-    point_segment_distance,
     polygonal_part,
     project_on_segments,
     rotate_geometry,
@@ -344,8 +343,9 @@ def _locate(rings: list[np.ndarray], p: np.ndarray) -> tuple[int, float]:
     best = (math.inf, 0, 0.0)
     for k, ring in enumerate(rings):
         b = np.roll(ring, -1, axis=0)
-        _, t = project_on_segments(p, ring, b)
-        d = point_segment_distance(p, ring, b)
+        feet, t = project_on_segments(p, ring, b)
+        rel = p - feet  # point_segment_distance's own steps, the projection made once
+        d = np.hypot(rel[..., 0], rel[..., 1])
         j = int(np.argmin(d))
         if d[j] < best[0]:
             best = (float(d[j]), k, j + float(t[j]))

@@ -18,6 +18,8 @@ import numpy as np
 
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint
+from medialedit.core.medial.walk import fragment_minimum
+from medialedit.core.shape import point_segment_distance
 
 
 def _edge_part(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> np.ndarray:
@@ -99,6 +101,65 @@ def fragment_segments(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> t
     return a, b, bool(walk.returned)
 
 
+#: Targets whose per-edge distances a skeleton keeps (the skeleton is immutable, so they never go stale).
+_CACHED_TARGETS = 32
+
+
+def _edge_distances(skeleton: Skeleton, target: np.ndarray) -> np.ndarray:
+    """(E,) the distance from ``target`` to each edge as a polyline of chords (inf for an edge without one).
+
+    The same chords and the same arithmetic as :func:`fragment_segments` (so the same numbers, bit for bit),
+    for all edges at once and kept per target: every side of every candidate joint is measured against the
+    same target.
+    """
+    cache = skeleton.__dict__.setdefault("_edge_distances", {})
+    key = (float(target[0]), float(target[1]))
+    found = cache.get(key)
+    if found is None:
+        counts = np.maximum(np.diff(np.asarray(skeleton.edge_offsets)) - 1, 0)
+        a, b = _edge_segments(skeleton, np.arange(len(counts)))
+        found = np.full(len(counts), np.inf)
+        if len(a):
+            d = point_segment_distance(target, a, b)
+            has = counts > 0
+            found[has] = np.minimum.reduceat(d, (np.cumsum(counts) - counts)[has])
+        if len(cache) >= _CACHED_TARGETS:
+            cache.clear()
+        cache[key] = found
+    return found
+
+
+def fragment_distance(skeleton: Skeleton, point: SkeletonPoint, side: Side, target: np.ndarray) -> float:
+    """The distance from ``target`` to the fragment on ``side`` of ``point`` as a polyline (its chords).
+
+    Exactly ``min(point_segment_distance(target, a, b))`` over the chords (a, b) of :func:`fragment_segments`,
+    from per-edge distances kept per target and skeleton (:func:`_edge_distances`), minimized over the walk's
+    edges without making the walk (:func:`~medialedit.core.medial.walk.fragment_minimum`), and the part of the
+    side's own edge beyond the point.
+
+    Parameters
+    ----------
+    skeleton : Skeleton
+        The full skeleton.
+    point : SkeletonPoint
+        The joint (a node, or a point inside an edge).
+    side : Side
+        One of ``skeleton.sides(point)``.
+    target : ndarray (2,)
+        The point measured from, in pixels.
+
+    Returns
+    -------
+    float
+        The distance; inf when the fragment has no chord.
+    """
+    d = fragment_minimum(skeleton, point, side, _edge_distances(skeleton, target))
+    part = _edge_part(skeleton, point, side)[:, :2]
+    if len(part) > 1:
+        d = min(d, float(np.min(point_segment_distance(target, part[:-1], part[1:]))))
+    return d
+
+
 def rest_arc_degrees(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> float:
     """The angle (degrees) of the joint circle's arc that borders the rest when ``side`` turns.
 
@@ -171,4 +232,4 @@ def tangent_direction(skeleton: Skeleton, point: SkeletonPoint, side: Side) -> n
     return rel[ok[0]] / dist[ok[0]]
 
 
-__all__ = ["fragment_segments", "rest_arc_degrees", "tangent_direction"]
+__all__ = ["fragment_distance", "fragment_segments", "rest_arc_degrees", "tangent_direction"]

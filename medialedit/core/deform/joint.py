@@ -22,10 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from medialedit.core.deform.fragment import fragment_segments, rest_arc_degrees
+from medialedit.core.deform.fragment import fragment_distance, rest_arc_degrees
 from medialedit.core.errors import DeformationError, SkeletonError
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint
-from medialedit.core.shape import point_segment_distance
 
 #: Inscribed circles smaller than this (px) cannot serve as a joint: nothing of width is cut off there.
 MIN_JOINT_RADIUS = 0.5
@@ -201,7 +200,11 @@ def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) 
         When the target is not a pair of finite numbers.
     """
     check_finite(tx, ty, what="side coordinates")
-    sides = list(skeleton.sides(point))
+    return _nearest_side(skeleton, point, list(skeleton.sides(point)), tx, ty)
+
+
+def _nearest_side(skeleton: Skeleton, point: SkeletonPoint, sides: list[Side], tx: float, ty: float) -> Side:
+    """:func:`choose_side` among ``sides`` (``skeleton.sides(point)``), the target already checked."""
     if not sides:
         raise SkeletonError(f"nothing leaves the skeleton point ({point.x:.1f}, {point.y:.1f}): no side to turn")
     if len(sides) == 1:
@@ -209,10 +212,7 @@ def choose_side(skeleton: Skeleton, point: SkeletonPoint, tx: float, ty: float) 
     target = np.array([float(tx), float(ty)])
     best, best_d = sides[0], math.inf
     for side in sides:
-        a, b, _ = fragment_segments(skeleton, point, side)
-        if len(a) == 0:
-            continue
-        d = float(np.min(point_segment_distance(target, a, b)))
+        d = fragment_distance(skeleton, point, side, target)  # inf: a fragment without a chord
         if d < best_d - 1e-12:
             best, best_d = side, d
     return best
@@ -270,7 +270,12 @@ def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, 
     for point in candidates:
         if point.r < MIN_JOINT_RADIUS:
             continue
-        s = choose_side(skeleton, point, tx, ty)
+        sides = list(skeleton.sides(point))
+        if sides and fallback.point.r >= MIN_JOINT_RADIUS and all(
+            rest_arc_degrees(skeleton, point, t) < MIN_REST_ARC for t in sides
+        ):
+            continue  # whichever side the target picks, this cut keeps a sliver of the rest: no need to pick it
+        s = _nearest_side(skeleton, point, sides, tx, ty)
         if rest_arc_degrees(skeleton, point, s) >= MIN_REST_ARC:
             return Joint(point, s)
         if fallback.point.r < MIN_JOINT_RADIUS:

@@ -316,6 +316,16 @@ def _split_at_touches(inp: SegmentInput, pairs: tuple | None = None) -> SegmentI
     return SegmentInput(figure=inp.figure, scale=inp.scale, vertices=verts, next=nxt, ring=ring, polygon=polygon)
 
 
+def _any_duplicate(lo: np.ndarray, hi: np.ndarray) -> bool:
+    """Whether two rows of (lo, hi) are equal; each point packed into one int64 (|coordinate| <= MAX_SCALED, so
+    ``(x + 2**30) * 2**31 + (y + 2**30)`` is exact and distinct for distinct points)."""
+    k1 = (lo[:, 0] + 2**30) * 2**31 + (lo[:, 1] + 2**30)
+    k2 = (hi[:, 0] + 2**30) * 2**31 + (hi[:, 1] + 2**30)
+    order = np.lexsort((k2, k1))
+    k1, k2 = k1[order], k2[order]
+    return bool(np.any((k1[1:] == k1[:-1]) & (k2[1:] == k2[:-1])))
+
+
 def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tuple | None = None) -> list[str]:
     """Exact checks of integer segments against Boost's input rules; an empty list means all is well.
 
@@ -347,10 +357,10 @@ def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tup
         problems.append(f"zero-length segment at ({a[i, 0]}, {a[i, 1]})")
     lo = np.where((a[:, 0:1] < b[:, 0:1]) | ((a[:, 0:1] == b[:, 0:1]) & (a[:, 1:2] <= b[:, 1:2])), a, b)
     hi = np.where(lo == a, b, a)
-    key = np.hstack([lo, hi])
-    _, first, counts = np.unique(key, axis=0, return_index=True, return_counts=True)
-    for i in first[counts > 1][:limit]:
-        problems.append(f"duplicate segment ({a[i, 0]}, {a[i, 1]})-({b[i, 0]}, {b[i, 1]})")
+    if _any_duplicate(lo, hi):  # described in the order of np.unique, only when there is one
+        _, first, counts = np.unique(np.hstack([lo, hi]), axis=0, return_index=True, return_counts=True)
+        for i in first[counts > 1][:limit]:
+            problems.append(f"duplicate segment ({a[i, 0]}, {a[i, 1]})-({b[i, 0]}, {b[i, 1]})")
     if problems:
         return problems[:limit]
     i, j, o1, o2, o3, o4 = _pair_orientations(a, b) if pairs is None else pairs

@@ -1,17 +1,21 @@
 """The fragment walk of a skeleton (docs/method.md, step 3.3): the nodes reached from a side's far end with the
 joint blocked, and whether the walk comes back to the joint (the joint then lies on a loop around a hole).
 
-Small fragments are walked depth-first in Python; past :data:`WALK_DEPTH_FIRST` nodes one connected-components
-pass of scipy gives the same answer faster.
+Every walk is read off one depth-first spanning forest of the graph, made once per skeleton (:func:`_forest`):
+removing the joint's node leaves its children's subtrees, each a contiguous range of the preorder, and the rest
+of its tree; a non-tree edge of a depth-first forest always joins a node to one of its ancestors, so a subtree
+stays joined to the rest exactly when one of its non-tree edges reaches above the joint. A walk then costs a few
+numpy slices, however large the fragment. The depth-first walk and the connected-components pass that came before
+(:func:`_depth_first`, :func:`_components`) remain as the fallback and the tests' oracle.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
-from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components
+from scipy.sparse import coo_matrix, csr_matrix
+from scipy.sparse.csgraph import connected_components, depth_first_order
 
 from medialedit.core.medial.points import Side, SkeletonPoint, Walk
 
@@ -47,6 +51,9 @@ def reached_nodes(sk: Skeleton, e: int, far: int, blocked: int) -> tuple[np.ndar
     returned : bool
         Whether an edge other than ``e`` leads back to ``blocked``.
     """
+    forest = _forest(sk)
+    if forest is not None:
+        return _forest_reach(sk, forest, far, blocked)
     walked = _depth_first(sk, e, far, blocked)
     return walked if walked is not None else _components(sk, e, far, blocked)
 
@@ -162,3 +169,180 @@ def _components(sk: Skeleton, e: int, far: int, blocked: int) -> tuple[np.ndarra
     back = (seen[en[:, 0]] | seen[en[:, 1]]) & ~off
     back[e] = False
     return seen, bool(back.any())
+
+
+class _Forest(NamedTuple):
+    """A depth-first spanning forest of a skeleton's graph (see the module docstring).
+
+    Parameters
+    ----------
+    order : (N,) int array
+        The nodes in preorder, tree after tree; the subtree of a node is ``order[pos[k]:end[k]]``.
+    pos, end : (N,) int arrays
+        Each node's position in ``order`` and one past the last position of its subtree.
+    parent : (N,) int array
+        Each node's parent, -1 at the root of a tree.
+    root : (N,) int array
+        The root of each node's tree (its connected component).
+    up : (N,) int array
+        By position: the position of the highest ancestor that a non-tree edge from that node reaches (the
+        position itself when it has none).
+    other : (2 E,) int array
+        The other end of each incidence entry (``Skeleton._incidence``).
+    """
+
+    order: np.ndarray
+    pos: np.ndarray
+    end: np.ndarray
+    parent: np.ndarray
+    root: np.ndarray
+    up: np.ndarray
+    other: np.ndarray
+
+
+def _forest(sk: Skeleton) -> _Forest | None:
+    """The skeleton's depth-first forest, made once and kept on the (immutable) skeleton; None when the
+    traversal does not give one (its non-tree edges must join ancestors: checked, never assumed)."""
+    cache = sk.__dict__
+    if "_forest" not in cache:
+        cache["_forest"] = _make_forest(sk)
+    return cache["_forest"]
+
+
+def _make_forest(sk: Skeleton) -> _Forest | None:
+    n = sk.n_nodes
+    en = sk.edge_nodes
+    start, items = sk._incidence
+    node_of = np.repeat(np.arange(n), np.diff(start))
+    other = np.where(en[items, 0] == node_of, en[items, 1], en[items, 0])
+    # one traversal from a virtual node n joined to every node: each component becomes one of its subtrees
+    rooted = csr_matrix(
+        (np.ones(len(other) + n), np.concatenate([other, np.arange(n)]), np.append(start, start[-1] + n)),
+        shape=(n + 1, n + 1),
+    )
+    visit, pred = depth_first_order(rooted, n, directed=True, return_predecessors=True)
+    order = visit[1:]
+    if len(order) != n:
+        return None
+    parent = np.where(pred[:n] == n, -1, pred[:n]).astype(np.int64)
+    pos = np.empty(n, dtype=np.int64)
+    pos[order] = np.arange(n)
+    # the root of each node's tree: the last root at or before it in preorder
+    root = order[np.maximum.accumulate(np.where(parent[order] < 0, np.arange(n), 0))][pos]
+    end = _subtree_ends(order, pos, parent)
+    u, v = en[:, 0], en[:, 1]
+    lower = np.where(pos[u] > pos[v], u, v)
+    upper = np.where(pos[u] > pos[v], v, u)
+    # non-tree edges: not the first edge from a node to its parent (parallel edges are non-tree edges)
+    child_edge = np.flatnonzero((u != v) & (parent[lower] == upper))
+    first = np.full(n, len(en), dtype=np.int64)
+    np.minimum.at(first, lower[child_edge], child_edge)
+    tree = np.zeros(len(en), dtype=bool)
+    tree[first[first < len(en)]] = True
+    back = np.flatnonzero(~tree & (u != v))
+    lo, hi = lower[back], upper[back]
+    if np.any((pos[hi] > pos[lo]) | (end[hi] <= pos[lo])):
+        return None  # not a depth-first forest: some non-tree edge joins two subtrees
+    up = np.arange(n)
+    np.minimum.at(up, pos[lo], pos[hi])
+    return _Forest(order, pos, end, parent, root, up, other)
+
+
+def _subtree_ends(order: np.ndarray, pos: np.ndarray, parent: np.ndarray) -> np.ndarray:
+    """One past the last preorder position of each node's subtree: the position after its rightmost descendant
+    (last child, its last child, ...), followed by pointer doubling."""
+    n = len(order)
+    child = np.flatnonzero(parent >= 0)
+    last = np.arange(n)  # by position: the position of the node's last child, itself for a leaf
+    np.maximum.at(last, pos[parent[child]], pos[child])
+    while True:
+        nxt = last[last]
+        if np.array_equal(nxt, last):
+            break
+        last = nxt
+    return last[pos] + 1
+
+
+def _reach_ranges(sk: Skeleton, f: _Forest, far: int, blocked: int) -> tuple[list[tuple[int, int]], np.ndarray]:
+    """The preorder ranges that make up the component of ``far`` once ``blocked`` is removed, and the other
+    ends of the non-loop edges at ``blocked``."""
+    start, _ = sk._incidence
+    b = blocked
+    pb, eb = int(f.pos[b]), int(f.end[b])
+    root = int(f.root[b])
+    nbrs = f.other[start[b] : start[b + 1]]
+    nbrs = nbrs[nbrs != b]
+    children = np.unique(nbrs[f.parent[nbrs] == b])
+    # a child's subtree stays joined to the rest of the tree when a non-tree edge from it reaches above b
+    joined = np.array([f.up[f.pos[c] : f.end[c]].min() < pb for c in children.tolist()], dtype=bool)
+    pf = int(f.pos[far])
+    inside = (f.pos[children] <= pf) & (pf < f.end[children])
+    if inside.any() and not joined[inside][0]:
+        c = int(children[inside][0])
+        return [(int(f.pos[c]), int(f.end[c]))], nbrs
+    ranges = [(int(f.pos[root]), pb), (eb, int(f.end[root]))]
+    return ranges + [(int(f.pos[c]), int(f.end[c])) for c in children[joined].tolist()], nbrs
+
+
+def _forest_reach(sk: Skeleton, f: _Forest, far: int, blocked: int) -> tuple[np.ndarray, bool]:
+    """:func:`reached_nodes` from the forest: the component of ``far`` once ``blocked`` is removed."""
+    ranges, nbrs = _reach_ranges(sk, f, far, blocked)
+    seen = np.zeros(sk.n_nodes, dtype=bool)
+    for lo, hi in ranges:
+        seen[f.order[lo:hi]] = True
+    return seen, int(np.count_nonzero(seen[nbrs])) >= 2
+
+
+def fragment_minimum(sk: Skeleton, point: SkeletonPoint, side: Side, values: np.ndarray) -> float:
+    """The smallest of per-edge ``values`` over the whole edges of the fragment other than the side's own edge.
+
+    ``values[e]`` for e in :func:`walk_fragment`'s ``edges`` without ``side.edge``, read off the forest's ranges
+    without making the walk (the walk's edges are those at the nodes it reaches).
+
+    Parameters
+    ----------
+    sk : Skeleton
+        The skeleton.
+    point : SkeletonPoint
+        The joint.
+    side : Side
+        One of ``sk.sides(point)``.
+    values : (E,) float array
+        One value per edge.
+
+    Returns
+    -------
+    float
+        The minimum; inf when the fragment has no other whole edge.
+
+    Raises
+    ------
+    ValueError
+        When a point inside an edge is given a side along another edge.
+    """
+    e = int(side.edge)
+    u, v = (int(k) for k in sk.edge_nodes[e])
+    if point.node is None and point.edge != e:
+        raise ValueError("the side does not belong to the point's edge")
+    forest = _forest(sk)
+    if forest is None or u == v:
+        edges = walk_fragment(sk, point, side).edges
+        return float(values[edges[edges != e]].min(initial=np.inf))
+    far = int(side.towards)
+    blocked = int(point.node) if point.node is not None else (u if side.forward else v)
+    start, items = sk._incidence
+    at = values[items]
+    has = np.diff(start) > 0
+    per_node = np.full(sk.n_nodes, np.inf)
+    per_node[has] = np.minimum.reduceat(at, start[:-1][has]) if len(at) else np.inf
+    by_pos = per_node[forest.order]
+    pf = int(forest.pos[far])
+    at_far = items[start[far] : start[far + 1]]
+    best = float(values[at_far[at_far != e]].min(initial=np.inf))  # the far node's edges but the side's own
+    ranges, _ = _reach_ranges(sk, forest, far, blocked)
+    for lo, hi in ranges:
+        if lo <= pf < hi:
+            best = min(best, float(by_pos[lo:pf].min(initial=np.inf)), float(by_pos[pf + 1 : hi].min(initial=np.inf)))
+        elif lo < hi:
+            best = min(best, float(by_pos[lo:hi].min()))
+    return best
