@@ -119,11 +119,23 @@ def _no_rotation(folder: Path, repeats: int) -> tuple[float, float, float]:
     return t_render, t_export, _pil_roundtrip_s(src, folder / "pil.png")
 
 
+def _median_cpu_ms(fn, repeats: int) -> float:
+    """Median CPU time of this thread in ``fn()`` over ``repeats`` runs after one, in milliseconds: what the
+    render costs whatever else the shared machine runs (the wall time also counts the waits for a core)."""
+    fn()
+    times = []
+    for _ in range(max(1, repeats)):
+        t0 = time.thread_time()
+        fn()
+        times.append((time.thread_time() - t0) * 1000.0)
+    return float(np.median(times))
+
+
 def _colour_render(folder: Path, repeats: int) -> dict[str, float]:
     """Times (ms) of one bend of the textured 2 MP horse: ``render`` (render_native of the bent document, its
-    motion cached), ``fresh`` (the render right after a new bend: undo, apply, render), ``patch`` and ``box``
-    (what the editor calls: render_patch and changed_box), ``export`` (with encoding) and ``pil`` (Pillow's
-    decode + encode of the same picture)."""
+    motion cached; ``render_cpu`` the same in CPU time), ``fresh`` (the render right after a new bend: undo,
+    apply, render), ``patch`` and ``box`` (what the editor calls: render_patch and changed_box), ``export``
+    (with encoding) and ``pil`` (Pillow's decode + encode of the same picture)."""
     from benchmarks.bench_deform import _scaled, _textured_source
     from medialedit.core.edit.document import EditDocument, Rotation
     from medialedit.core.medial import build_skeleton
@@ -140,6 +152,7 @@ def _colour_render(folder: Path, repeats: int) -> dict[str, float]:
     doc.apply(Rotation(x, y, tx, ty, ANGLE))
     render_native(doc)  # the one-time look at the source (its kind, its border), cached on the document
     times = {"render": median_ms(lambda: render_native(doc), max(repeats, 5))}
+    times["render_cpu"] = _median_cpu_ms(lambda: render_native(doc), max(repeats, 5))
     fresh = []
     for k in range(max(repeats, 5)):  # a new bend each time: its motion and region computed anew
         doc.undo()
@@ -202,7 +215,8 @@ def run(ctx: Context) -> list[str]:
         f"{verdict(t_none, NO_ROTATION_TARGET_S)}",
         f"- colour render of one bend of the 2 MP horse: {colour['render']:.1f} ms (export with encoding "
         f"{colour['export']:.0f} ms; Pillow decode+encode {colour['pil']:.0f} ms), target <= "
-        f"{COLOUR_RENDER_TARGET_MS:g} ms: {verdict(colour['render'], COLOUR_RENDER_TARGET_MS)}; the first render "
+        f"{COLOUR_RENDER_TARGET_MS:g} ms: {verdict(colour['render'], COLOUR_RENDER_TARGET_MS)} (CPU time "
+        f"{colour['render_cpu']:.1f} ms); the first render "
         f"after a new bend {colour['fresh']:.1f} ms; the editor's `render_patch` "
         f"{colour['patch']:.1f} ms and `changed_box` {colour['box']:.2f} ms",
         "",

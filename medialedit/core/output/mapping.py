@@ -19,53 +19,11 @@ import numpy as np
 import shapely
 
 from medialedit.core.output.box import GROW, Box, fill_polygons, grow
+from medialedit.core.output.disk import cos_sin, disk_fraction
 from medialedit.core.output.motion import Motion
 
-TWO_PI = 2.0 * math.pi
 #: The law of the disk: the fraction of the turn (0..1) at angles, given the rest's and the moving part's arcs.
 Fraction = Callable[[np.ndarray, tuple[float, float], tuple[float, float]], np.ndarray]
-
-
-def disk_fraction(theta: np.ndarray, rest_arc: tuple[float, float], moving_arc: tuple[float, float]) -> np.ndarray:
-    """The fraction of the rotation (0..1) for disk points at angles ``theta`` (radians, atan2 in (x, y)).
-
-    1 on the moving arc (it wins where the arcs overlap: the turned part lies on top), 0 on the rest arc,
-    and in each gap between the arcs linear in the angle from the value of the arc before it to the value of
-    the arc after it.
-
-    Parameters
-    ----------
-    theta : ndarray
-        The angles, in radians.
-    rest_arc, moving_arc : (float, float)
-        The arcs (start, width) in radians bordering the rest and the turned part.
-
-    Returns
-    -------
-    ndarray
-        The fractions, shaped like ``theta``.
-    """
-    theta = np.asarray(theta, dtype=float) % TWO_PI
-    r0, rw = rest_arc
-    m0, mw = moving_arc
-    r0, m0, r1, m1 = r0 % TWO_PI, m0 % TWO_PI, (r0 + rw) % TWO_PI, (m0 + mw) % TWO_PI
-    in_m = _turns(theta - m0) <= mw
-    in_r = _turns(theta - r0) <= rw
-    # gap: back to the end of the previous arc, forward to the start of the next
-    back_r, back_m = _turns(theta - r1), _turns(theta - m1)
-    fwd_r, fwd_m = _turns(r0 - theta), _turns(m0 - theta)
-    v0 = np.where(back_m < back_r, 1.0, 0.0)
-    db = np.minimum(back_r, back_m)
-    v1 = np.where(fwd_m < fwd_r, 1.0, 0.0)
-    df = np.minimum(fwd_r, fwd_m)
-    total = db + df
-    gap = v0 + (v1 - v0) * np.divide(db, total, out=np.zeros_like(db), where=total > 0)
-    return np.where(in_m, 1.0, np.where(in_r, 0.0, gap))
-
-
-def _turns(a: np.ndarray) -> np.ndarray:
-    """Angles ``a`` in (-2 pi, 2 pi) brought into [0, 2 pi), as ``a % (2 pi)`` but without the slow remainder."""
-    return np.where(a < 0.0, a + TWO_PI, a)
 
 
 @dataclass(frozen=True)
@@ -254,6 +212,60 @@ def map_back(points: np.ndarray, motions: list[Motion]) -> tuple[np.ndarray, np.
     return src, ~touched
 
 
+@dataclass(frozen=True)
+class MovedPixels:
+    """The pixels of a window that some rotation moved, and where they come from.
+
+    Parameters
+    ----------
+    index : ndarray (N,) of int
+        The moved pixels, as flat (row-major) indices into the window.
+    rows, cols : ndarray (N,) of int
+        The same pixels' rows and columns in the window.
+    x, y : ndarray (N,) float64
+        Their source points, in image coordinates.
+    rest : ndarray (h, w) bool
+        The last rotation's rest, rasterized in the window.
+    """
+
+    index: np.ndarray
+    rows: np.ndarray
+    cols: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    rest: np.ndarray
+
+
+def map_moved(motions: list[Motion], box: Box, region: np.ndarray, fraction: Fraction | None = None) -> MovedPixels:
+    """:func:`map_region` with the rows, columns and source coordinates as separate arrays.
+
+    Parameters
+    ----------
+    motions : list of Motion
+        The rotations that do not cancel out, in the order they were applied.
+    box : Box
+        The window.
+    region : ndarray (h, w) bool
+        The changed region in the window.
+    fraction : callable, optional
+        The disk's law (default :func:`disk_fraction`).
+
+    Returns
+    -------
+    MovedPixels
+        The moved pixels and their source points.
+    """
+    grids = [Grids.of(m, box) for m in motions]
+    if len(motions) == 1:
+        return _map_one(motions[0], grids[0], box, region, fraction or disk_fraction)
+    flat = np.flatnonzero(region)
+    rows, cols = np.divmod(flat, box.width)
+    pts = np.column_stack([cols + box.x0, rows + box.y0]).astype(float)
+    source, touched = map_back_grid(pts, motions, grids, fraction=fraction)
+    return MovedPixels(flat[touched], rows[touched], cols[touched], source[touched, 0], source[touched, 1],
+                       grids[-1].rest)
+
+
 def map_region(
     motions: list[Motion], box: Box, region: np.ndarray, fraction: Fraction | None = None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -279,27 +291,21 @@ def map_region(
     rest : ndarray (h, w) bool
         The last rotation's rest, rasterized in the window.
     """
-    grids = [Grids.of(m, box) for m in motions]
-    if len(motions) == 1:
-        index, source = _map_one(motions[0], grids[0], box, region, fraction or disk_fraction)
-        return index, source, grids[0].rest
-    flat = np.flatnonzero(region)
-    rows, cols = np.divmod(flat, box.width)
-    pts = np.column_stack([cols + box.x0, rows + box.y0]).astype(float)
-    source, touched = map_back_grid(pts, motions, grids, fraction=fraction)
-    return flat[touched], source[touched], grids[-1].rest
+    moved = map_moved(motions, box, region, fraction)
+    return moved.index, np.column_stack([moved.x, moved.y]), moved.rest
 
 
-def _map_one(m: Motion, g: Grids, box: Box, region: np.ndarray, fraction: Fraction) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`map_region` of one rotation on whole rasters: the turned part and its soft edge outside the disk
+def _map_one(m: Motion, g: Grids, box: Box, region: np.ndarray, fraction: Fraction) -> MovedPixels:
+    """:func:`map_moved` of one rotation on whole rasters: the turned part and its soft edge outside the disk
     turn back rigidly, the disk (and the ring of :data:`GROW` px around it beyond the pieces) by a fraction;
     the same pieces and arithmetic as :func:`map_back_grid`, without looking every region pixel up."""
-    rigid = (g.moved | g.edge) & region
+    rigid = g.moved | g.edge
+    rigid &= region
     ox, oy = m.centre
     r = m.radius
     sub = Box(math.floor(ox - r - GROW), math.floor(oy - r - GROW), math.ceil(ox + r + GROW) + 1,
               math.ceil(oy + r + GROW) + 1).intersection(box)
-    frac_index = np.empty(0, dtype=np.intp)
+    fr = fc = np.empty(0, dtype=np.intp)
     if not sub.empty:
         win = (slice(sub.y0 - box.y0, sub.y1 - box.y0), slice(sub.x0 - box.x0, sub.x1 - box.x0))
         yy, xx = np.ogrid[sub.y0 : sub.y1, sub.x0 : sub.x1]
@@ -310,21 +316,42 @@ def _map_one(m: Motion, g: Grids, box: Box, region: np.ndarray, fraction: Fracti
         edge = g.edge[win] & ~in_disk & ~moved
         band = (d2 <= (r + GROW) ** 2) & ~in_disk & ~moved & ~edge & ~g.rest[win]
         rigid[win] &= ~in_disk
-        fr, fc = np.nonzero((in_disk | band) & region[win])
-        frac_index = (fr + (sub.y0 - box.y0)) * box.width + (fc + (sub.x0 - box.x0))
-    index = np.concatenate([np.flatnonzero(rigid), frac_index])
-    rows, cols = np.divmod(index, box.width)
+        sw = sub.x1 - sub.x0
+        k = np.flatnonzero((in_disk | band) & region[win])
+        fr = k // sw
+        fc = k - fr * sw
+        fr += sub.y0 - box.y0
+        fc += sub.x0 - box.x0
+    w = box.width
+    rigid_index = np.flatnonzero(rigid)
+    rr = rigid_index // w
+    n = len(rigid_index)
+    index = np.concatenate([rigid_index, fr * w + fc])
+    rows = np.concatenate([rr, fr])
+    cols = np.concatenate([rigid_index - rr * w, fc])
     x, y = (cols + box.x0) - ox, (rows + box.y0) - oy
     phi = math.radians(m.angle)  # the inverse of a screen-CCW turn by phi is a turn by +phi in atan2 terms
-    n = len(index) - len(frac_index)
-    c, s = np.full(len(index), math.cos(phi)), np.full(len(index), math.sin(phi))
-    if len(frac_index):
+    sx, sy = np.empty(len(index)), np.empty(len(index))
+    c, s = math.cos(phi), math.sin(phi)
+    _turn(sx[:n], sy[:n], (ox, oy), c, s, x[:n], y[:n])
+    if len(fr):
         t = phi * fraction(np.arctan2(y[n:], x[n:]), m.rest_arc, m.moving_arc)
-        c[n:], s[n:] = np.cos(t), np.sin(t)
-    out = np.empty((len(index), 2))
-    out[:, 0] = ox + c * x - s * y
-    out[:, 1] = oy + s * x + c * y
-    return index, out
+        _turn(sx[n:], sy[n:], (ox, oy), *cos_sin(t, phi), x[n:], y[n:])
+    return MovedPixels(index, rows, cols, sx, sy, g.rest)
 
 
-__all__ = ["ExactPieces", "Fraction", "Grids", "disk_fraction", "map_back", "map_back_grid", "map_region"]
+def _turn(sx: np.ndarray, sy: np.ndarray, centre, c, s, x: np.ndarray, y: np.ndarray) -> None:
+    """Write ``centre + R (x, y)`` (R the turn of cosine ``c``, sine ``s``: scalars or arrays) into ``sx, sy``."""
+    ox, oy = centre
+    np.multiply(x, c, out=sx)
+    sx += ox
+    sx -= np.multiply(y, s)
+    np.multiply(x, s, out=sy)
+    sy += oy
+    sy += np.multiply(y, c)
+
+
+__all__ = [
+    "ExactPieces", "Fraction", "Grids", "MovedPixels", "disk_fraction", "map_back", "map_back_grid", "map_moved",
+    "map_region",
+]

@@ -2,9 +2,9 @@
 
 Figures are rasterized with Pillow's polygon fill inside a :class:`~medialedit.core.output.box.Box`, so the cost
 follows the box and the outline, not the image; :func:`figure_raster` makes the fill exact (pixel centres in the
-closed figure) by testing only the pixels within 2 px of the outline, and :func:`changed_region` does the same
-for the pixels within :data:`GROW` px of what a rotation moved. The boxes, fills and masks themselves live in
-:mod:`medialedit.core.output.box` (re-exported here).
+closed figure) by testing only the pixels within 2 px of the outline, and :func:`changed_region` adds to the
+fill of what a rotation moved the pixel centres within :data:`GROW` px of its outline, measured segment by
+segment (:func:`near_outline`). The boxes, fills and masks themselves live in :mod:`medialedit.core.output.box`.
 """
 
 from __future__ import annotations
@@ -20,8 +20,6 @@ from medialedit.core.output.box import (
     GROW,
     SUPERSAMPLE,
     Box,
-    _Canvas,
-    _draw,
     fill_polygons,
     nonzero,
 )
@@ -89,13 +87,11 @@ def changed_region(parts: list[tuple[list[BaseGeometry], tuple[float, float], fl
     """(h, w) bool of ``box``: the pixel centres within :data:`GROW` px (closed) of some part, exactly.
 
     Each part is (polygons, disk centre, disk radius): a rotation's turned part and its place before, and its
-    joint disk. For each polygon, its buffers by :data:`GROW` px and by :data:`GROW` + 0.01 px (whose arcs are
-    chords: the first lies inside the exact offset, the second around it) split the pixels: Pillow's fill of
-    the wider buffer, away from its outline, is in the region; near that outline, a centre strictly inside the
-    narrower buffer is in, one outside the wider is out, and the few in between are tested with shapely's
-    exact distance. The disk is tested analytically (distance from its centre at most radius + :data:`GROW`).
-    An outline pixel is tested only against the polygons whose outline it is near, and only when no other
-    polygon or disk holds it already.
+    joint disk. A centre lies within :data:`GROW` px of a polygon when it lies in the polygon or within
+    :data:`GROW` px of its outline. Pillow's fill of the polygon decides the first away from the outline (its
+    mistakes lie within a pixel of it); the second is measured exactly, segment by segment, at the centres
+    around each segment only (:func:`near_outline`). The disk is tested analytically (distance from its centre
+    at most radius + :data:`GROW`).
 
     Parameters
     ----------
@@ -113,70 +109,112 @@ def changed_region(parts: list[tuple[list[BaseGeometry], tuple[float, float], fl
     if box.empty:
         return region
     geoms = [polygonal_part(g) for polys, _, _ in parts for g in polys if g is not None and not g.is_empty]
-    disks = [(centre, radius + GROW) for _, centre, radius in parts]
-    _offsets_into(region, box, [g for g in geoms if not g.is_empty], disks)  # the disks are set after
-    for centre, radius in disks:
-        _disk_into(region, box, centre, radius)
+    flat = region.reshape(-1)
+    for geom in geoms:
+        if geom.is_empty:
+            continue
+        _fill_into(region, box, geom)
+        # (the fill's mistakes lie within a pixel of the outline, so within GROW: what it holds is in anyway)
+        flat[near_outline(geom, box, GROW, skip=flat)] = True
+    for _, centre, radius in parts:
+        _disk_into(region, box, centre, radius + GROW)
     return region
 
 
-def _offsets_into(region: np.ndarray, box: Box, geoms: list[BaseGeometry], disks: list) -> None:
-    """Set the pixels of ``region`` (of ``box``) whose centres lie within :data:`GROW` px of some of ``geoms``.
-
-    Each polygon's fill and outline band are drawn in canvases of their own, over its own bounds only; an
-    outline pixel is tested exactly only against the polygons whose band holds it (elsewhere their fill is
-    exact), and not at all when some other polygon's fill or one of ``disks`` ((centre, radius): set
-    afterwards) already holds it.
-    """
-    pieces = []
-    for geom in geoms:
-        wide = geom.buffer(GROW + 0.01, quad_segs=16)  # chords at >= 2.0076 px: around the exact offset
-        if wide.is_empty:
-            continue
-        minx, miny, maxx, maxy = wide.bounds  # (not Box.around: a box may start below 0)
-        sub = Box(math.floor(minx) - 3, math.floor(miny) - 3, math.ceil(maxx) + 4, math.ceil(maxy) + 4)
-        sub = sub.intersection(box)
-        if sub.empty:
-            continue
-        fill, band = _Canvas(sub.width, sub.height), _Canvas(sub.width, sub.height)
-        _draw(fill, band, wide, sub, 5)
-        win = (slice(sub.y0 - box.y0, sub.y1 - box.y0), slice(sub.x0 - box.x0, sub.x1 - box.x0))
-        np.bitwise_or(region[win], fill.mask(), out=region[win])
-        r, c = nonzero(band.mask())
-        pieces.append((geom, wide, sub, fill.mask(), (r + win[0].start) * box.width + c + win[1].start))
-    if not pieces:
+def _fill_into(region: np.ndarray, box: Box, geom: BaseGeometry) -> None:
+    """Set the pixels of ``region`` (of ``box``) that Pillow's fill puts in ``geom``, drawn over its bounds only."""
+    minx, miny, maxx, maxy = geom.bounds  # (not Box.around: a box may start below 0)
+    sub = Box(math.floor(minx) - 1, math.floor(miny) - 1, math.ceil(maxx) + 2, math.ceil(maxy) + 2).intersection(box)
+    if sub.empty:
         return
-    flat = np.sort(np.concatenate([p[4] for p in pieces]))
-    flat = flat[np.concatenate([[True], flat[1:] != flat[:-1]])]  # the union (np.unique hashes: slower)
-    rows, cols = np.divmod(flat, box.width)
-    x, y = cols + float(box.x0), rows + float(box.y0)
-    inside = np.zeros(len(flat), dtype=bool)
-    for (cx, cy), radius in disks:
-        inside |= (x - cx) ** 2 + (y - cy) ** 2 <= radius * radius
-    held = [np.isin(flat, p[4], assume_unique=True) for p in pieces]
-    for (_, _, sub, sub_fill, _), in_band in zip(pieces, held, strict=True):
-        r, c = rows + (box.y0 - sub.y0), cols + (box.x0 - sub.x0)
-        k = np.flatnonzero(~in_band & ~inside & (r >= 0) & (r < sub.height) & (c >= 0) & (c < sub.width))
-        inside[k] = sub_fill[r[k], c[k]]  # away from its own outline, a polygon's fill is exact
-    for (geom, wide, _, _, _), in_band in zip(pieces, held, strict=True):
-        k = np.flatnonzero(in_band & ~inside)
-        if k.size:
-            inside[k] = _within(geom, geom.buffer(GROW, quad_segs=16), wide, x[k], y[k])
-    region[rows, cols] = inside
+    win = (slice(sub.y0 - box.y0, sub.y1 - box.y0), slice(sub.x0 - box.x0, sub.x1 - box.x0))
+    np.bitwise_or(region[win], fill_polygons(geom, sub), out=region[win])
 
 
-def _within(geom: BaseGeometry, narrow: BaseGeometry, wide: BaseGeometry, x: np.ndarray, y: np.ndarray):
-    """Whether the points (x, y) lie within :data:`GROW` px of ``geom``: strictly inside ``narrow`` is in,
-    outside ``wide`` is out, and the few in between are measured exactly."""
-    shapely.prepare(narrow)
-    shapely.prepare(wide)
-    sure = shapely.contains_xy(narrow, x, y)
-    maybe = np.flatnonzero(~sure)
-    maybe = maybe[shapely.intersects_xy(wide, x[maybe], y[maybe])]
-    if maybe.size:
-        shapely.prepare(geom)
-        sure[maybe] = shapely.dwithin(geom, shapely.points(x[maybe], y[maybe]), GROW)
-    return sure
+#: Segments are split into pieces of at most this length (px) to list the pixel centres around them.
+PIECE = 8.0
+
+
+def near_outline(geom: BaseGeometry, box: Box, distance: float, *, skip: np.ndarray | None = None) -> np.ndarray:
+    """The pixel centres of ``box`` within ``distance`` px (closed) of the outline of the polygons ``geom``.
+
+    Every ring counts. Each segment is cut into pieces of at most :data:`PIECE` px; the centres in each piece's
+    bounds grown by ``distance`` are measured against the whole segment, as GEOS measures a point's distance to a
+    segment (so the answers are shapely's), and kept when within ``distance``. The cost follows the outline's
+    length.
+
+    Parameters
+    ----------
+    geom : BaseGeometry
+        Polygons, in pixel coordinates.
+    box : Box
+        The window of pixels.
+    distance : float
+        The distance, in pixels.
+    skip : ndarray (h * w,) bool, optional
+        Pixels not to measure (and not to list), flat.
+
+    Returns
+    -------
+    (N,) int array
+        Their flat indices (row-major, in ``box``), possibly repeated.
+    """
+    rings = [np.asarray(r.coords, dtype=float) for part in shapely.get_parts(geom) if not part.is_empty
+             for r in (part.exterior, *part.interiors)]
+    if not rings or box.empty:
+        return np.empty(0, dtype=np.intp)
+    a = np.concatenate([r[:-1] for r in rings])
+    b = np.concatenate([r[1:] for r in rings])
+    seg, px, py = _candidates(a, b, box, distance)
+    flat = (py - box.y0) * box.width + (px - box.x0)
+    if skip is not None:
+        k = np.flatnonzero(~np.take(skip, flat))
+        seg, px, py, flat = seg[k], px[k], py[k], flat[k]
+    return flat[_segment_distance(px.astype(float), py.astype(float), a, b, seg) <= distance]
+
+
+def _candidates(a: np.ndarray, b: np.ndarray, box: Box, distance: float):
+    """(segment, x, y) of the pixel centres of ``box`` in the bounds, grown by ``distance``, of the pieces (at most
+    :data:`PIECE` px long) of the segments ``a`` -> ``b`` (M, 2)."""
+    d = b - a
+    k = np.maximum(1, np.ceil(np.hypot(d[:, 0], d[:, 1]) / PIECE)).astype(np.intp)
+    seg = np.repeat(np.arange(len(a)), k)
+    j = np.arange(len(seg)) - np.repeat(np.cumsum(k) - k, k)
+    kk = k[seg].astype(float)
+    p0 = a[seg] + d[seg] * (j / kk)[:, None]
+    p1 = a[seg] + d[seg] * ((j + 1) / kk)[:, None]
+    grown = distance + 1e-6  # (the pieces' ends are rounded)
+    lo = np.ceil(np.minimum(p0, p1) - grown).astype(np.intp)
+    hi = np.floor(np.maximum(p0, p1) + grown).astype(np.intp)
+    np.maximum(lo, (box.x0, box.y0), out=lo)
+    np.minimum(hi, (box.x1 - 1, box.y1 - 1), out=hi)
+    nx = np.maximum(hi[:, 0] - lo[:, 0] + 1, 0)
+    ny = np.maximum(hi[:, 1] - lo[:, 1] + 1, 0)
+    n = nx * ny
+    owner = np.repeat(np.arange(len(seg)), n)
+    i = np.arange(len(owner)) - np.repeat(np.cumsum(n) - n, n)
+    w = nx[owner]
+    row = i // w
+    return seg[owner], lo[owner, 0] + (i - row * w), lo[owner, 1] + row
+
+
+def _segment_distance(x: np.ndarray, y: np.ndarray, a: np.ndarray, b: np.ndarray, seg: np.ndarray) -> np.ndarray:
+    """The distances of the points (x, y) from the segments ``seg`` of a -> b (M, 2), in GEOS's arithmetic
+    (``Distance::pointToSegment``): the nearer end beyond the segment's ends, else the distance to its line."""
+    ex, ey = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    len2 = ex * ex + ey * ey
+    root = np.sqrt(len2)
+    ax, ay, bx, by = (np.take(np.ascontiguousarray(v), seg) for v in (a[:, 0], a[:, 1], b[:, 0], b[:, 1]))
+    ex, ey, len2, root = np.take(ex, seg), np.take(ey, seg), np.take(len2, seg), np.take(root, seg)
+    dx, dy = x - ax, y - ay
+    with np.errstate(divide="ignore", invalid="ignore"):
+        r = (dx * ex + dy * ey) / len2
+        # GEOS's ((ay - y) ex - (ax - x) ey) / len2: the same magnitude, the negations being exact
+        line = np.abs((dx * ey - dy * ex) / len2) * root
+    to_a = np.sqrt(dx * dx + dy * dy)
+    dx, dy = x - bx, y - by
+    to_b = np.sqrt(dx * dx + dy * dy)
+    return np.where((len2 == 0.0) | (r <= 0.0), to_a, np.where(r >= 1.0, to_b, line))
 
 
 def _disk_into(region: np.ndarray, box: Box, centre: tuple[float, float], radius: float) -> None:
@@ -232,8 +270,10 @@ def coverage(
 
 
 __all__ = [
+    "PIECE",
     "changed_region",
     "coverage",
     "figure_raster",
     "figure_raster_band",
+    "near_outline",
 ]

@@ -155,25 +155,34 @@ def estimate_matte(
     deep = inner & ~erode_cross(inner, 2)
     far_out = far_out if far_out.any() else ~m
     deep = deep if deep.any() else m
-    need = band | far_out | deep
-    d = background_distance(_values_at(source, window, need), background).ravel()
-    if not source.is_colour and np.median(background_distance(_values_at(source, window, m), background)) < 0:
-        d = -d  # a dark object on a light background: the object's side is positive
-    lo, hi = float(np.median(d[far_out[need]])), float(np.median(d[deep[need]]))
+    need = np.flatnonzero(band | far_out | deep)  # (flat indices: boolean masks would be passes over the window)
+    w = m.shape[1]
+    d = background_distance(_values_at(source, window, need, w), background).ravel()
+    if not source.is_colour:
+        grey = background_distance(_values_at(source, window, np.flatnonzero(m), w), background)
+        if np.median(grey) < 0:
+            d = -d  # a dark object on a light background: the object's side is positive
+    lo, hi = float(np.median(d[far_out.reshape(-1)[need]])), float(np.median(d[deep.reshape(-1)[need]]))
     if not hi > lo + 1e-6:
         return out
-    out[band] = np.clip((d[band[need]] - lo) / (hi - lo), 0.0, 1.0)
+    in_band = band.reshape(-1)[need]
+    out.reshape(-1)[need[in_band]] = np.clip((d[in_band] - lo) / (hi - lo), 0.0, 1.0)
     return out
 
 
-def _values_at(source, window: Window, select: np.ndarray) -> np.ndarray:
-    """The values (K,) or (K, 1, 3) float32 in [0, 1] of the pixels of ``window`` that ``select`` (h, w) holds,
-    row by row, as :meth:`~medialedit.core.raster.source.SourceImage.values_window` gives them."""
-    y0, y1, x0, x1 = window
+def _values_at(source, window: Window, flat: np.ndarray, width: int) -> np.ndarray:
+    """The values (K,) or (K, 1, 3) float32 in [0, 1] of the pixels ``flat`` (row-major indices into ``window``,
+    ``width`` columns wide), as :meth:`~medialedit.core.raster.source.SourceImage.values_window` gives them
+    (read at those pixels only: a boolean mask over a strided window is several times slower)."""
+    y0, _, x0, _ = window
+    rows = flat // width
+    cols = flat - rows * width
+    rows += y0
+    cols += x0
     if source.eight_bit:
-        values = source.levels[y0:y1, x0:x1][select].astype(np.float32) / np.float32(255.0)
+        values = source.levels[rows, cols].astype(np.float32) / np.float32(255.0)
     else:
-        values = np.asarray(source.values[y0:y1, x0:x1][select], dtype=np.float32)
+        values = np.asarray(source.values[rows, cols], dtype=np.float32)
     return values[:, None, :] if values.ndim == 2 else values
 
 
