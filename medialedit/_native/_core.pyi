@@ -39,6 +39,15 @@ def corridor_loops(
     loops (nor twice on one) and no path gave two loops, and then the outer loop of every hole (-1 for none and
     for the outer loops; empty when not certified)."""
 
+def polygon_rings(
+    points: np.ndarray, offsets: np.ndarray, sign: np.ndarray, owner: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(xy (L, 2) float64, ring of each point, polygon of each ring): the certified loops as polygon rings, each
+    outer loop followed by its holes in loop order."""
+
+def distinct(flat: np.ndarray, starts: np.ndarray, ends: np.ndarray) -> int:
+    """How many distinct values the ranges flat[starts[i]:ends[i]] hold, all together."""
+
 def chains(
     n_vertices: int, pieces: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

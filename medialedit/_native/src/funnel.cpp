@@ -170,9 +170,24 @@ py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_
     {
         py::gil_scoped_release release;
         std::vector<Pt> bl(n), wh(n);
+        // flat index -> (column, row) without an integer division per point: the quotient from a double
+        // product, corrected by one either way (exact while indices stay far below 2**52)
+        const double inv = 1.0 / static_cast<double>(wp);
+        auto image_point = [wp, inv](std::int64_t k) {
+            std::int64_t q = static_cast<std::int64_t>(static_cast<double>(k) * inv);
+            std::int64_t r = k - q * wp;
+            if (r < 0) {
+                --q;
+                r += wp;
+            } else if (r >= wp) {
+                ++q;
+                r -= wp;
+            }
+            return Pt{r - 1, q - 1};
+        };
         for (std::int64_t i = 0; i < n; ++i) {
-            bl[i] = {pb[i] % wp - 1, pb[i] / wp - 1};
-            wh[i] = {pw[i] % wp - 1, pw[i] / wp - 1};
+            bl[i] = image_point(pb[i]);
+            wh[i] = image_point(pw[i]);
         }
         for (std::int64_t k = 0; k < K; ++k) {
             funnel(bl, wh, pt[4 * k], pt[4 * k + 1], pt[4 * k + 2] != 0, path);

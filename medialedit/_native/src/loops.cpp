@@ -336,4 +336,103 @@ py::tuple corridor_loops(const IntArray& points, const IntArray& offsets, const 
                           as_array(owner, 1).reshape({py::ssize_t(owner.size())}));
 }
 
+py::tuple polygon_rings(const IntArray& points, const IntArray& offsets, const IntArray& sign,
+                        const IntArray& owner) {
+    const std::int64_t n = sign.shape(0);
+    if (points.ndim() != 2 || points.shape(1) != 2 || offsets.ndim() != 1 || offsets.shape(0) != n + 1 ||
+        owner.shape(0) != n) {
+        throw std::invalid_argument("polygon_rings: (P, 2) points, (N + 1,) offsets, (N,) sign and owner");
+    }
+    const std::int64_t* pp = points.data();
+    const std::int64_t* po = offsets.data();
+    const std::int64_t* ps = sign.data();
+    const std::int64_t* pw = owner.data();
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (po[i] < 0 || po[i] > po[i + 1] || po[i + 1] > points.shape(0)) {
+            throw std::invalid_argument("polygon_rings: offsets out of order or out of bounds");
+        }
+        if (ps[i] < 0 && (pw[i] < 0 || pw[i] >= n || ps[pw[i]] <= 0)) {
+            throw std::invalid_argument("polygon_rings: a hole's owner is not an outer loop");
+        }
+    }
+    // outer loops in order, each followed by its holes in loop order
+    std::vector<std::int64_t> start(n + 1, 0), count(n, 0), order;
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (ps[i] < 0) ++count[pw[i]];
+    }
+    std::vector<std::int64_t> slot(n, 0);
+    std::int64_t next = 0;
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (ps[i] > 0) {
+            slot[i] = next;
+            next += 1 + count[i];
+        }
+    }
+    order.assign(n, -1);
+    std::vector<std::int64_t> filled(n, 0);
+    for (std::int64_t i = 0; i < n; ++i) {
+        if (ps[i] > 0) {
+            order[slot[i]] = i;
+        } else {
+            const std::int64_t o = pw[i];
+            order[slot[o] + 1 + filled[o]++] = i;
+        }
+    }
+    std::int64_t total = 0;
+    for (std::int64_t i = 0; i < n; ++i) total += po[i + 1] - po[i];
+    py::array_t<double> xy({static_cast<py::ssize_t>(total), py::ssize_t(2)});
+    IntArray ring_of({static_cast<py::ssize_t>(total)});
+    IntArray ring_poly({static_cast<py::ssize_t>(n)});
+    double* px = xy.mutable_data();
+    std::int64_t* pr = ring_of.mutable_data();
+    std::int64_t* pq = ring_poly.mutable_data();
+    std::int64_t poly = -1;
+    for (std::int64_t r = 0; r < n; ++r) {
+        const std::int64_t i = order[r];
+        if (ps[i] > 0) ++poly;
+        pq[r] = poly;
+        for (std::int64_t v = po[i]; v < po[i + 1]; ++v) {
+            *px++ = static_cast<double>(pp[2 * v]);
+            *px++ = static_cast<double>(pp[2 * v + 1]);
+            *pr++ = r;
+        }
+    }
+    return py::make_tuple(xy, ring_of, ring_poly);
+}
+
+std::int64_t distinct(const IntArray& flat, const IntArray& starts, const IntArray& ends) {
+    if (flat.ndim() != 1 || starts.ndim() != 1 || ends.ndim() != 1 || starts.shape(0) != ends.shape(0)) {
+        throw std::invalid_argument("distinct: flat values and ranges starts[i]:ends[i]");
+    }
+    const std::int64_t* pf = flat.data();
+    const std::int64_t* ps = starts.data();
+    const std::int64_t* pe = ends.data();
+    const std::int64_t n = flat.shape(0), k = starts.shape(0);
+    std::int64_t lo = 0, hi = -1;
+    for (std::int64_t r = 0; r < k; ++r) {
+        if (ps[r] < 0 || ps[r] > pe[r] || pe[r] > n) throw std::invalid_argument("distinct: a range is out of bounds");
+        for (std::int64_t i = ps[r]; i < pe[r]; ++i) {
+            if (hi < lo) {
+                lo = hi = pf[i];
+            } else {
+                lo = std::min(lo, pf[i]);
+                hi = std::max(hi, pf[i]);
+            }
+        }
+    }
+    if (hi < lo) return 0;
+    std::vector<std::uint64_t> bits(static_cast<std::size_t>((hi - lo) / 64 + 1), 0);
+    std::int64_t count = 0;
+    for (std::int64_t r = 0; r < k; ++r) {
+        for (std::int64_t i = ps[r]; i < pe[r]; ++i) {
+            const std::uint64_t off = static_cast<std::uint64_t>(pf[i] - lo);
+            std::uint64_t& word = bits[off >> 6];
+            const std::uint64_t bit = std::uint64_t(1) << (off & 63);
+            count += (word & bit) ? 0 : 1;
+            word |= bit;
+        }
+    }
+    return count;
+}
+
 }  // namespace medialedit

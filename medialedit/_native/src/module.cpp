@@ -21,6 +21,12 @@ PYBIND11_MODULE(_core, m) {
           "corridor_loops(points, offsets, white) -> (loop points, loop offsets, loop path, loop sign, boxes, box "
           "path, certified, hole owners): the loops of area of every closed path, the boxes of what each lost, and "
           "when the loops share no lattice point, the outer loop of every hole.");
+    m.def("polygon_rings", &medialedit::polygon_rings, py::arg("points"), py::arg("offsets"), py::arg("sign"),
+          py::arg("owner"),
+          "polygon_rings(points, offsets, sign, owner) -> (xy, ring of each point, polygon of each ring): the "
+          "certified loops as polygon rings, each outer loop followed by its holes.");
+    m.def("distinct", &medialedit::distinct, py::arg("flat"), py::arg("starts"), py::arg("ends"),
+          "distinct(flat, starts, ends) -> int: how many distinct values the ranges flat[starts[i]:ends[i]] hold.");
     m.def("skeleton_graph", &medialedit::skeleton_graph, py::arg("vertices"), py::arg("pieces"),
           py::arg("piece_sites"), py::arg("curved"), py::arg("a"), py::arg("b"), py::arg("scale"),
           py::arg("sample_tol"),

@@ -29,6 +29,13 @@ py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_
 // every hole (white: one white point of each path, in image coordinates).
 py::tuple corridor_loops(const IntArray& points, const IntArray& offsets, const IntArray& white);
 
+// The certified loops as polygon rings: outer loops in order, each followed by its holes, as float64 points, the
+// ring of every point and the polygon of every ring (for shapely.linearrings and shapely.polygons).
+py::tuple polygon_rings(const IntArray& points, const IntArray& offsets, const IntArray& sign, const IntArray& owner);
+
+// How many distinct values flat[starts[i]:ends[i]] hold over all ranges together.
+std::int64_t distinct(const IntArray& flat, const IntArray& starts, const IntArray& ends);
+
 // The chains of pieces a[q] -> b[q] (the walk of chains(), for C++ callers).
 struct ChainResult {
     std::vector<std::int64_t> node_vertex, edge_nodes, order, offsets;

@@ -49,6 +49,7 @@ import shapely
 from scipy import ndimage
 from shapely.geometry import MultiPolygon, Polygon
 
+from medialedit import _native
 from medialedit.core.errors import FigureError
 from medialedit.core.raster import lattice as _lattice
 from medialedit.core.raster.owners import Loop, owners_by_labels, owners_by_white_points
@@ -342,6 +343,8 @@ def _gather(flat: np.ndarray, ranges: Sequence[tuple[int, int, list | None]], wp
 def _count_unique(flat: np.ndarray, ranges: tuple[np.ndarray, np.ndarray]) -> int:
     """Distinct points of ``flat`` over the portal ranges ``starts[i]:ends[i]``."""
     lo, hi = ranges
+    if _native.core is not None:
+        return int(_native.core.distinct(flat, lo, hi))
     sizes = hi - lo
     if not sizes.sum():
         return 0

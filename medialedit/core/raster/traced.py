@@ -99,6 +99,9 @@ class TracedLoops:
         """
         if self.owner is None:
             raise ValueError("only certified loops make polygons as they are")
+        if _native.core is not None:
+            xy, ring_of, ring_poly = _native.core.polygon_rings(self.points, self.offsets, self.sign, self.owner)
+            return shapely.polygons(shapely.linearrings(xy, indices=ring_of), indices=ring_poly)
         shell = self.sign > 0
         rank = np.cumsum(shell) - 1
         poly = np.where(shell, rank, rank[np.maximum(self.owner, 0)])

@@ -194,3 +194,36 @@ def test_bad_arrays_are_refused(native):
         native.corridor_loops(pts, np.array([0, 4]), np.zeros((2, 2), dtype=np.int64))
     with pytest.raises(ValueError):
         native.corridor_loops(pts.ravel(), np.array([0, 4]), np.zeros((1, 2), dtype=np.int64))
+
+
+@given(st.lists(st.integers(0, 200), max_size=60), st.lists(st.tuples(st.integers(0, 60), st.integers(0, 60)),
+                                                             max_size=6))
+def test_distinct_counts_as_numpy_unique(native, values, ranges):
+    flat = np.array(values, dtype=np.int64)
+    spans = [(min(a, b, len(values)), min(max(a, b), len(values))) for a, b in ranges]
+    starts = np.array([a for a, _ in spans], dtype=np.int64)
+    ends = np.array([b for _, b in spans], dtype=np.int64)
+    chosen = np.concatenate([flat[a:b] for a, b in spans]) if spans else flat[:0]
+    assert native.distinct(flat, starts, ends) == len(np.unique(chosen))
+    with pytest.raises(ValueError):
+        native.distinct(flat, np.array([0]), np.array([len(values) + 1]))
+
+
+@given(MASKS)
+def test_polygon_rings_build_the_numpy_polygons(switch, spec):
+    """The native ordering of certified loops into polygon rings gives the polygons of the numpy ordering."""
+    mask = _mask(*spec)
+    if not mask.any():
+        return
+    paths, white = _paths(mask)
+    traced = traced_loops(paths, white)
+    if traced.owner is None or not np.any(traced.sign > 0):
+        return
+    on_native, on_numpy = switch(traced.polygons)
+    assert [shapely.to_wkb(p) for p in on_native] == [shapely.to_wkb(p) for p in on_numpy]
+
+
+def test_polygon_rings_refuse_a_hole_without_an_outer_loop(native):
+    pts, offsets = _flat(SQUARE, [(1, 1), (1, 2), (2, 2), (2, 1)])
+    with pytest.raises(ValueError):
+        native.polygon_rings(pts, offsets, np.array([1, -1]), np.array([-1, 1]))
