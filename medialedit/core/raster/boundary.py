@@ -130,8 +130,10 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
         raise FigureError(f"a figure mask must be two-dimensional, not of shape {arr.shape}")
     h, w = arr.shape
     wp = w + 2
-    padded = np.zeros((h + 2, wp), dtype=np.uint8)
-    padded[1:-1, 1:-1] = arr.astype(bool, copy=False)
+    padded = np.empty((h + 2, wp), dtype=np.uint8)  # the border zeroed alone: no page is written twice
+    padded[0] = padded[-1] = 0
+    padded[:, 0] = padded[:, -1] = 0
+    padded[1:-1, 1:-1] = arr.astype(bool, copy=False).view(np.uint8)
     bflat, wflat, table = _lattice.corridor_table(padded)
     holes_filled = hole_pixels = 0
     if np.count_nonzero(table[:, 2] == 0) > max_holes:
