@@ -274,8 +274,8 @@ def _split_and_check(inp: SegmentInput) -> tuple[SegmentInput, list[str]]:
         return inp, ["no segments"]
     pairs = _pair_orientations(a, b)
     split = _split_at_touches(inp, pairs)
-    if split is inp:
-        return inp, segment_problems(a, b, pairs=pairs)
+    if split is inp:  # no segment end lies inside another one: that test need not run again
+        return inp, segment_problems(a, b, pairs=pairs, ends_inside=False)
     return split, segment_problems(*split.segments())
 
 
@@ -326,7 +326,9 @@ def _any_duplicate(lo: np.ndarray, hi: np.ndarray) -> bool:
     return bool(np.any((k1[1:] == k1[:-1]) & (k2[1:] == k2[:-1])))
 
 
-def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tuple | None = None) -> list[str]:
+def segment_problems(
+    a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tuple | None = None, ends_inside: bool | None = None
+) -> list[str]:
     """Exact checks of integer segments against Boost's input rules; an empty list means all is well.
 
     Parameters
@@ -337,6 +339,9 @@ def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tup
         At most this many problems are described.
     pairs : tuple or None, default None
         The candidate pairs and orientations of these segments (``_pair_orientations(a, b)``), when known.
+    ends_inside : bool or None, default None
+        False when it is already known that no segment end lies strictly inside another segment (that test is
+        then skipped); None to test it.
 
     Returns
     -------
@@ -367,14 +372,16 @@ def segment_problems(a: np.ndarray, b: np.ndarray, *, limit: int = 5, pairs: tup
     ax, ay, bx, by = a[i, 0], a[i, 1], b[i, 0], b[i, 1]
     cx, cy, dx, dy = a[j, 0], a[j, 1], b[j, 0], b[j, 1]
     crossing = (o1 * o2 < 0) & (o3 * o4 < 0)
+    for k in np.flatnonzero(crossing)[:limit]:
+        problems.append(f"segments cross near ({a[i[k], 0]}, {a[i[k], 1]})")
+    if ends_inside is False:
+        return problems
     inside = (
         _strictly_inside(ax, ay, bx, by, cx, cy, o1)
         | _strictly_inside(ax, ay, bx, by, dx, dy, o2)
         | _strictly_inside(cx, cy, dx, dy, ax, ay, o3)
         | _strictly_inside(cx, cy, dx, dy, bx, by, o4)
     )
-    for k in np.flatnonzero(crossing)[:limit]:
-        problems.append(f"segments cross near ({a[i[k], 0]}, {a[i[k], 1]})")
     for k in np.flatnonzero(inside & ~crossing)[: max(0, limit - len(problems))]:
         problems.append(f"a segment end lies inside another segment near ({a[i[k], 0]}, {a[i[k], 1]})")
     return problems

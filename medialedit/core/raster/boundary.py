@@ -140,7 +140,7 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
         holes_filled, hole_pixels = _fill_smallest_holes(padded, max(0, int(max_holes)))
         bflat, wflat, table = _lattice.corridor_table(padded)
     traced, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, table)
-    if not np.any(traced.sign > 0):
+    if not (traced.sign > 0).any():
         raise FigureError(
             "the figure has no part of non-zero width (only isolated pixels or one-pixel lines); "
             "upsample the image to keep thin parts"
@@ -193,7 +193,9 @@ def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, table: np.nda
     any area, the same of hole corridors without any area)."""
     first, end, outer = table[:, 0], table[:, 1], table[:, 2] != 0
     wy, wx = np.divmod(wflat[first], wp)
-    traced = traced_loops(_lattice.closed_paths(bflat, wflat, wp, table), np.stack([wx - 1, wy - 1], axis=1))
+    white = np.empty((len(table), 2), dtype=np.int64)
+    white[:, 0], white[:, 1] = wx - 1, wy - 1
+    traced = traced_loops(_lattice.closed_paths(bflat, wflat, wp, table), white)
     k = len(table)
     # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole (all filled).
     empty = np.bincount(traced.path, minlength=k) == 0

@@ -101,6 +101,8 @@ class TracedLoops:
             raise ValueError("only certified loops make polygons as they are")
         if _native.core is not None:
             xy, ring_of, ring_poly = _native.core.polygon_rings(self.points, self.offsets, self.sign, self.owner)
+            if len(ring_poly) == 1:  # one ring: no grouping to do
+                return np.array([shapely.polygons(xy)], dtype=object)
             return shapely.polygons(shapely.linearrings(xy, indices=ring_of), indices=ring_poly)
         shell = self.sign > 0
         rank = np.cumsum(shell) - 1
@@ -139,7 +141,7 @@ def traced_loops(paths: list[list[tuple[int, int]]] | FlatPaths, white: np.ndarr
     """
     if _native.core is not None and isinstance(paths, tuple):
         pts, offsets, path, sign, boxes, box_path, certified, owner = _native.core.corridor_loops(*paths, white)
-        if not certified or np.any(owner[sign < 0] < 0):
+        if not certified or (owner[sign < 0] < 0).any():
             owner = None
         return TracedLoops(pts, offsets, path, sign, boxes, box_path, owner)
     found = corridor_loops(paths)
