@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 import shapely
-from scipy import ndimage
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.output.box import (
@@ -255,6 +254,7 @@ def coverage(
     if inside is None:
         inside = figure_raster(figure, shape, window)
     cov = inside.astype(float)
+    from scipy import ndimage  # imported when used: it costs a tenth of a second
     band = ndimage.binary_dilation(inside, iterations=1) & ~ndimage.binary_erosion(inside, iterations=1)
     band |= ndimage.binary_dilation(band)  # pixels just outside the figure test but touched by the outline
     rows, cols = nonzero(band)

@@ -22,7 +22,6 @@ components) and fills pinholes (4-connected background components not touching t
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage
 
 from medialedit.core.errors import ImageError
 from medialedit.core.raster.source import SourceImage
@@ -220,6 +219,7 @@ def clean_specks(mask: np.ndarray, min_speck: int) -> np.ndarray:
         A new mask; ``mask`` is not changed.
     """
     out = np.array(mask, dtype=bool, copy=True)
+    from scipy import ndimage  # imported when used: it costs a tenth of a second
     labels, n = ndimage.label(out, structure=_EIGHT)
     if n:
         sizes = np.bincount(labels.ravel())

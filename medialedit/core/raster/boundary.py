@@ -46,7 +46,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from scipy import ndimage
 from shapely.geometry import MultiPolygon, Polygon
 
 from medialedit import _native
@@ -172,6 +171,7 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
 def _fill_smallest_holes(padded: np.ndarray, keep: int) -> tuple[int, int]:
     """Fill, in place, all but the ``keep`` largest holes of the padded mask (4-connected background components
     off the border; ties: the first in reading order stays); (holes filled, pixels filled)."""
+    from scipy import ndimage  # imported when used: it costs a tenth of a second
     labels, n = ndimage.label(padded == 0)
     sizes = np.bincount(labels.ravel(), minlength=n + 1)
     ids = np.arange(1, n + 1)

@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
 
 from medialedit.core.errors import ImageError
 
@@ -115,6 +114,7 @@ def pick_object(mask: np.ndarray, x: float, y: float) -> tuple[np.ndarray, int]:
         raise ImageError(f"the object point must be finite numbers, got ({x}, {y})")
     m = np.asarray(mask, dtype=bool)
     row, col = nearest_true(m, float(x), float(y))
+    from scipy import ndimage  # imported when used: it costs a tenth of a second
     labels, n = ndimage.label(m, structure=_EIGHT)
     picked = labels == labels[row, col]
     return picked, n - 1
@@ -186,6 +186,7 @@ def remove_specks(mask: np.ndarray, min_speck: int) -> tuple[np.ndarray, int, in
         The pixels removed.
     """
     m = np.array(mask, dtype=bool, copy=True)
+    from scipy import ndimage  # imported when used: it costs a tenth of a second
     labels, n = ndimage.label(m, structure=_EIGHT)
     if n == 0 or min_speck <= 0:
         return m, n, 0, 0

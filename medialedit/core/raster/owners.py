@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 import shapely
-from scipy import ndimage
 from shapely.geometry import Polygon
 
 #: A ring's (m, 2) vertices, a black point of the component it belongs to and a white point of its corridor.
@@ -69,6 +68,7 @@ def owners_by_labels(shells: list[Loop], holes: list[Loop], padded: np.ndarray) 
     list of int
         For each hole, the index of its outer loop, or -1 when none was found.
     """
+    from scipy import ndimage  # imported when used: it costs a tenth of a second
     labels = ndimage.label(padded, structure=np.ones((3, 3), dtype=bool))[0].ravel()
     by_component: dict[int, list[int]] = {}
     for i, (_, point, _) in enumerate(shells):
