@@ -14,7 +14,7 @@ import pytest
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
-from hypothesis import HealthCheck, settings  # noqa: E402
+from hypothesis import HealthCheck, Phase, settings  # noqa: E402
 
 settings.register_profile(
     "ci", max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow], derandomize=True
@@ -24,7 +24,7 @@ settings.register_profile(
 )
 settings.register_profile(
     "mutation", max_examples=8, deadline=None, suppress_health_check=list(HealthCheck), derandomize=True,
-    database=None,
+    database=None, phases=[Phase.explicit, Phase.generate], report_multiple_bugs=False,  # no shrinking: killed at once
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
