@@ -56,16 +56,20 @@ def _images(ctx: Context) -> list[tuple[str, str, np.ndarray]]:
 
 
 def _timed(fns: dict[str, Callable[[], object]], repeats: int) -> dict[str, float]:
-    """Median ms of each function, run in turn within every repeat after one warm-up round."""
+    """Median ms of each function, run in turn within every repeat after one warm-up round; the median CPU time
+    of this thread as ``<name>_cpu`` (on a shared machine the wall time also counts other processes' turns)."""
     for fn in fns.values():
         fn()
     times: dict[str, list[float]] = {k: [] for k in fns}
+    cpu: dict[str, list[float]] = {k: [] for k in fns}
     for _ in range(max(1, repeats)):
         for k, fn in fns.items():
-            t0 = time.perf_counter()
+            c0, t0 = time.thread_time(), time.perf_counter()
             fn()
             times[k].append((time.perf_counter() - t0) * 1000.0)
-    return {k: float(np.median(v)) for k, v in times.items()}
+            cpu[k].append((time.thread_time() - c0) * 1000.0)
+    return {**{k: float(np.median(v)) for k, v in times.items()},
+            **{f"{k}_cpu": float(np.median(v)) for k, v in cpu.items()}}
 
 
 def _pure(fn: Callable[[], object]) -> Callable[[], object]:
@@ -131,6 +135,7 @@ def run(ctx: Context) -> list[str]:
         repeats = ctx.repeats if mask.size < 4e6 else max(1, min(ctx.repeats, 3))
         t = _measure(core, mask, repeats)
         t["beyond_us"] = max(0.0, t["boundary"] - t["pass"]) * 1000.0 / t["vertices"]
+        t["beyond_us_cpu"] = max(0.0, t["boundary_cpu"] - t["pass_cpu"]) * 1000.0 / t["vertices"]
         results.append((name, kind, mask.size / 1e6, t))
         rows.append([
             name, kind, f"{mask.size / 1e6:.2f}", t["vertices"], t["pass"], t["boundary"], f"{t['beyond_us']:.2f}",
@@ -162,12 +167,16 @@ def _verdicts(results: list[tuple[str, str, float, dict]], rotation: float | Non
     over = [n for n, r in ratio.items() if r > SKELETON_TARGET]
     us = {n: t["beyond_us"] for n, _, _, t in results}
     worst_us = max(us, key=us.__getitem__)
+    us_cpu = {n: t["beyond_us_cpu"] for n, _, _, t in results}
+    worst_cpu = max(us_cpu, key=us_cpu.__getitem__)
     lines = [
         f"- Target: skeleton <= {SKELETON_TARGET:g} x Boost's construction on every image: worst "
         f"{ratio[worst]:.2f} x ({worst}), **{verdict(ratio[worst], SKELETON_TARGET)}**"
         + (f" (over on: {', '.join(over)})" if over else ""),
         f"- Target: boundary <= {VERTEX_TARGET_US:g} us per vertex beyond one numpy pass: worst "
-        f"{us[worst_us]:.2f} us ({worst_us}), **{verdict(us[worst_us], VERTEX_TARGET_US)}**",
+        f"{us[worst_us]:.2f} us ({worst_us}), **{verdict(us[worst_us], VERTEX_TARGET_US)}**; in CPU time (medians "
+        f"of this thread's time, which leave out other processes' turns): worst {us_cpu[worst_cpu]:.2f} us "
+        f"({worst_cpu}), {verdict(us_cpu[worst_cpu], VERTEX_TARGET_US)}",
     ]
     small = {n: t["medial_axis"] / t["total"] for n, k, mp, t in results if k == "silhouette" and mp <= 1.0}
     if small:
