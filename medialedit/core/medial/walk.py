@@ -57,6 +57,7 @@ def reached_nodes(sk: Skeleton, e: int, far: int, blocked: int) -> tuple[np.ndar
     walked = _depth_first(sk, e, far, blocked)
     return walked if walked is not None else _components(sk, e, far, blocked)
 
+
 def walk_fragment(sk: Skeleton, point: SkeletonPoint, side: Side) -> Walk:
     """The walk of :meth:`Skeleton.walk <medialedit.core.medial.skeleton.Skeleton.walk>`.
 

@@ -97,24 +97,12 @@ class TracedLoops:
         ValueError
             When the loops are not certified (:attr:`owner` is None).
         """
-        if self.owner is None:
+        if self.owner is None or _native.core is None:  # only the native core certifies loops
             raise ValueError("only certified loops make polygons as they are")
-        if _native.core is not None:
-            xy, ring_of, ring_poly = _native.core.polygon_rings(self.points, self.offsets, self.sign, self.owner)
-            if len(ring_poly) == 1:  # one ring: no grouping to do
-                return np.array([shapely.polygons(xy)], dtype=object)
-            return shapely.polygons(shapely.linearrings(xy, indices=ring_of), indices=ring_poly)
-        shell = self.sign > 0
-        rank = np.cumsum(shell) - 1
-        poly = np.where(shell, rank, rank[np.maximum(self.owner, 0)])
-        order = np.lexsort((np.arange(len(shell)), ~shell, poly))
-        sizes = np.diff(self.offsets)[order]
-        starts = self.offsets[:-1][order]
-        idx = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes - starts, sizes)
-        rings = shapely.linearrings(
-            self.points[idx].astype(np.float64), indices=np.repeat(np.arange(len(order)), sizes)
-        )
-        return shapely.polygons(rings, indices=poly[order])
+        xy, ring_of, ring_poly = _native.core.polygon_rings(self.points, self.offsets, self.sign, self.owner)
+        if len(ring_poly) == 1:  # one ring: no grouping to do
+            return np.array([shapely.polygons(xy)], dtype=object)
+        return shapely.polygons(shapely.linearrings(xy, indices=ring_of), indices=ring_poly)
 
 
 def traced_loops(paths: list[list[tuple[int, int]]] | FlatPaths, white: np.ndarray) -> TracedLoops:

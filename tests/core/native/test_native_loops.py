@@ -210,8 +210,9 @@ def test_distinct_counts_as_numpy_unique(native, values, ranges):
 
 
 @given(MASKS)
-def test_polygon_rings_build_the_numpy_polygons(switch, spec):
-    """The native ordering of certified loops into polygon rings gives the polygons of the numpy ordering."""
+def test_polygon_rings_group_each_outer_loop_with_its_holes(native, spec):
+    """The native ordering of certified loops into polygons against one built loop by loop with shapely: every
+    outer loop in order, with the holes it owns in loop order."""
     mask = _mask(*spec)
     if not mask.any():
         return
@@ -219,8 +220,12 @@ def test_polygon_rings_build_the_numpy_polygons(switch, spec):
     traced = traced_loops(paths, white)
     if traced.owner is None or not np.any(traced.sign > 0):
         return
-    on_native, on_numpy = switch(traced.polygons)
-    assert [shapely.to_wkb(p) for p in on_native] == [shapely.to_wkb(p) for p in on_numpy]
+    loops = [traced.loop(i) for i in range(len(traced.sign))]
+    expected = [
+        Polygon(loops[i], [loops[h] for h in range(len(loops)) if traced.owner[h] == i])
+        for i in range(len(loops)) if traced.sign[i] > 0
+    ]
+    assert [shapely.to_wkb(p) for p in traced.polygons()] == [shapely.to_wkb(p) for p in expected]
 
 
 def test_polygon_rings_refuse_a_hole_without_an_outer_loop(native):
