@@ -55,3 +55,8 @@ def chains(
 
 def box_pairs(lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The pairs (i, j), i < j, of closed boxes lo[i]..hi[i] that overlap or touch, sorted by (i, j)."""
+
+def integer_input(coords: np.ndarray, sizes: np.ndarray, ring_poly: np.ndarray) -> tuple:
+    """(0, vertices, next, ring, polygon, ring_polygon) of integer-valued rings (with their closing repeats) that
+    pass the exact segment checks unsplit after cleaning and orienting; (1,) when no ring is usable; (2,) when
+    the Python steps must split or repair."""

@@ -36,5 +36,8 @@ PYBIND11_MODULE(_core, m) {
           "chains(n_vertices, pieces) -> (node_vertex, edge_nodes, piece_order, piece_flip, edge_piece_offsets).");
     m.def("box_pairs", &medialedit::box_pairs, py::arg("lo"), py::arg("hi"),
           "box_pairs(lo, hi) -> (i, j): the pairs i < j of closed boxes that overlap or touch, sorted.");
+    m.def("integer_input", &medialedit::integer_input, py::arg("coords"), py::arg("sizes"), py::arg("ring_poly"),
+          "integer_input(coords, sizes, ring_poly) -> (0, vertices, next, ring, polygon, ring_polygon), or (1,) "
+          "when no ring is usable, or (2,) when the segments need the Python steps (a split or a repair).");
     m.attr("BOOST_VERSION") = BOOST_LIB_VERSION;
 }

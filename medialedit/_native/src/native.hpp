@@ -56,6 +56,12 @@ py::tuple chains(std::int64_t n_vertices, const IntArray& pieces);
 // diagram when the pure checks must decide.
 py::tuple kept_diagram(const IntArray& a, const IntArray& b, const IntArray& nxt, double tol);
 
+// The integer segment input of integer-valued polygon rings (coordinates with each ring's closing repeat, the
+// ring sizes, the polygon of each ring): (0, vertices, next, ring, polygon, polygon of each ring) when the
+// cleaned, oriented rings pass the exact segment checks unsplit; (1,) when no ring is usable; (2,) otherwise.
+py::tuple integer_input(const py::array_t<double, py::array::c_style | py::array::forcecast>& coords,
+                        const IntArray& sizes, const IntArray& ring_poly);
+
 // Where points lie against the figure bounded by segments a[i] -> b[i]: 1 inside, 0 outside, -1 unsure.
 py::array_t<std::int8_t> locate(const IntArray& a, const IntArray& b,
                                 const py::array_t<double, py::array::c_style | py::array::forcecast>& points);

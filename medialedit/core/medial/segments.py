@@ -1,7 +1,8 @@
 """Input of the Voronoi stage: a figure as integer segments, prepared and checked exactly.
 
 See :mod:`medialedit.core.medial.voronoi` for the rules: integer figures go in as they are (scale 1), any other is
-multiplied by ``2**SCALE_BITS`` (1024), rounded and made valid again with ``shapely.set_precision``; repeated and
+multiplied by ``2**SCALE_BITS`` (1024) and rounded (made valid again with ``shapely.set_precision`` only when the
+rounded copy is invalid or its segments fail the checks); repeated and
 collinear vertices are removed with exact integer tests, sides that another ring's vertex touches are split
 there, and the segments are checked exactly (candidate pairs of touching bounding boxes from a sweep on the native
 core or a shapely ``STRtree``, orientation tests in int64: exact since every coordinate stays below 2**30 in
@@ -110,7 +111,8 @@ def _rings_orientation(pts: np.ndarray, offsets: np.ndarray) -> np.ndarray:
     """
     counts = np.diff(offsets)
     ring_of = np.repeat(np.arange(len(counts)), counts)
-    rel = pts - pts[offsets[:-1]][ring_of] if len(pts) else pts
+    # an empty ring (cleaned away) may start at len(pts): it has no vertex to subtract from
+    rel = pts - pts[np.minimum(offsets[:-1], len(pts) - 1)][ring_of] if len(pts) else pts
     nxt = np.arange(len(pts)) + 1
     last = offsets[1:][counts > 0] - 1
     nxt[last] = offsets[:-1][counts > 0]
@@ -172,6 +174,25 @@ def _from_integer_polygons(polys: list[shapely.Polygon], scale: float) -> Segmen
     )
 
 
+def _native_input(polys: list[shapely.Polygon], scale: float, coords: np.ndarray | None = None) -> SegmentInput | None:
+    """:func:`_from_integer_polygons` and :func:`_split_and_check` in one native call, when the native core is
+    built and the result needs neither a split nor a repair (the common case); None otherwise (the Python steps
+    then run and decide). ``coords`` are the polygons' coordinates (:func:`_coords_of`) when known."""
+    if _native.core is None:
+        return None
+    rings, ring_poly = shapely.get_rings(np.asarray(polys, dtype=object), return_index=True)
+    sizes = shapely.get_num_coordinates(rings)
+    if coords is None:
+        coords = shapely.get_coordinates(rings)
+    status, *out = _native.core.integer_input(coords, sizes, ring_poly)
+    if status != 0:
+        return None
+    verts, nxt, ring, polygon, ring_polygon = out
+    shapes = shapely.polygons(shapely.linearrings(verts / scale, indices=ring), indices=ring_polygon)
+    figure = shapes[0] if len(shapes) == 1 else shapely.multipolygons(shapes)
+    return SegmentInput(figure=figure, scale=scale, vertices=verts, next=nxt, ring=ring, polygon=polygon)
+
+
 def _coords_of(polys: list[shapely.Polygon]) -> np.ndarray:
     return shapely.get_coordinates(np.asarray(polys, dtype=object)) if polys else np.zeros((0, 2))
 
@@ -203,13 +224,11 @@ def prepare_input(figure) -> SegmentInput:
     if not np.all(np.isfinite(coords)):
         raise FigureError("the figure has NaN or infinite coordinates")
     integer = bool(np.all(coords == np.rint(coords)))
-    if integer and np.abs(coords).max(initial=0) <= MAX_SCALED and bool(shapely.is_valid(polys).all()):
-        try:
-            prepared, problems = _split_and_check(_from_integer_polygons(polys, 1.0))
-            if not problems:
-                return prepared
-        except FigureError:
-            pass
+    valid = bool(shapely.is_valid(polys).all())
+    if integer and np.abs(coords).max(initial=0) <= MAX_SCALED and valid:
+        prepared = _integer_input(polys, coords)
+        if prepared is not None:
+            return prepared
         # a broken integer figure: repair it once on the integer grid, as for the scaled path
         scale = 1.0
     else:
@@ -218,6 +237,41 @@ def prepare_input(figure) -> SegmentInput:
         limit = MAX_SCALED / scale
         raise FigureError(f"the figure's coordinates exceed {limit:.0f} px, too large for the skeleton")
     geom = shapely.MultiPolygon(polys) if len(polys) > 1 else polys[0]
+    if scale != 1.0 and valid:
+        prepared = _rounded_input(geom, scale)
+        if prepared is not None:
+            return prepared
+    return _snapped_input(geom, scale)
+
+
+def _integer_input(polys: list[shapely.Polygon], coords: np.ndarray) -> SegmentInput | None:
+    """A valid integer figure's input as it is (scale 1), or None when it needs the repair of the scaled path."""
+    fast = _native_input(polys, 1.0, coords)
+    if fast is not None:
+        return fast
+    try:
+        prepared, problems = _split_and_check(_from_integer_polygons(polys, 1.0))
+    except FigureError:
+        return None
+    return None if problems else prepared
+
+
+def _rounded_input(geom, scale: float) -> SegmentInput | None:
+    """A valid figure's input from its coordinates times ``scale``, rounded, when that copy is valid and its
+    segments pass the checks; None otherwise. GEOS's snap rounding (``set_precision``, 0.8 ms at 1200 vertices:
+    it nodes every ring) is needed only then."""
+    rounded = shapely.transform(geom, lambda xy: np.rint(xy * scale))
+    if not rounded.is_valid:
+        return None
+    fast = _native_input(_polygons(rounded), scale)
+    if fast is not None:
+        return fast
+    prepared, problems = _split_and_check(_from_integer_polygons(_polygons(rounded), scale))
+    return None if problems else prepared
+
+
+def _snapped_input(geom, scale: float) -> SegmentInput:
+    """The input of ``geom`` times ``scale``, repaired and snapped to the integer grid by GEOS."""
     geom = shapely.affinity.scale(geom, scale, scale, origin=(0, 0)) if scale != 1.0 else geom
     if not geom.is_valid:
         geom = shapely.make_valid(geom)

@@ -5,8 +5,10 @@ only at shared endpoints, no endpoint may lie inside another segment, no segment
 repeated. One bad spot can corrupt the diagram far from it. So this module
 
 1. prepares the input (:func:`prepare_input`): a figure whose vertices are all integers goes in as it is
-   (scale 1); any other figure is multiplied by ``2**SCALE_BITS`` (= 1024, i.e. a 1/1024 px grid), rounded and
-   made valid again (``shapely.set_precision``, which repairs what rounding breaks), then repeated and collinear
+   (scale 1); any other figure is multiplied by ``2**SCALE_BITS`` (= 1024, i.e. a 1/1024 px grid) and rounded;
+   when the rounded copy of a valid figure is not valid, or its segments fail the checks of step 2, it is
+   rounded and made valid again with ``shapely.set_precision`` (which repairs what rounding breaks) instead;
+   then repeated and collinear
    vertices are removed with exact integer tests, and a side that a vertex of another ring touches (a hole
    touching the exterior at a point, as valid polygons allow) is split there. Scaled coordinates must stay
    below ``2**30`` in magnitude (inside 32-bit integers with a margin that keeps every orientation test exact
