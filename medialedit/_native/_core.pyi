@@ -60,3 +60,7 @@ def integer_input(coords: np.ndarray, sizes: np.ndarray, ring_poly: np.ndarray) 
     """(0, vertices, next, ring, polygon, ring_polygon) of integer-valued rings (with their closing repeats) that
     pass the exact segment checks unsplit after cleaning and orienting; (1,) when no ring is usable; (2,) when
     the Python steps must split or repair."""
+
+def mask_corridors(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``corridors`` of the (h, w) 0/1 mask padded with one background pixel all round, in that padded frame,
+    read from the mask itself (no padded copy)."""

@@ -22,10 +22,37 @@ private:
     std::vector<std::uint64_t> words_;
 };
 
+// The pixels of a padded mask (one background pixel all round), by flat index row * wp + col.
+struct PaddedPixels {
+    const std::uint8_t* pix;
+    std::uint8_t at(std::int64_t k, std::int64_t, std::int64_t) const { return pix[k]; }
+};
+
+// The same pixels read from the mask itself (h x w, 0/1, C order), the padding virtual: no padded copy of the
+// image is made. The walk tells the row of every index it reads (it moves by known offsets).
+struct MaskPixels {
+    const std::uint8_t* mask;
+    std::int64_t h, w, wp;
+    // padded index k in row r, whose first index is base = r * wp: mask index (r - 1) * w + (k - base - 1)
+    std::uint8_t at(std::int64_t k, std::int64_t r, std::int64_t base) const {
+        if (static_cast<std::uint64_t>(r - 1) >= static_cast<std::uint64_t>(h) ||
+            static_cast<std::uint64_t>(k - base - 1) >= static_cast<std::uint64_t>(w)) {
+            return 0;
+        }
+        return mask[k - wp - 2 * r + 1];
+    }
+};
+
+// The row change of a lattice offset (one of the eight neighbours of a point).
+std::int64_t row_step(std::int64_t off) { return off > 1 ? 1 : off < -1 ? -1 : 0; }
+
 // Walk the corridor through portal (b, w), appending its portals; marks the left ends of horizontal portals.
-void walk(const std::uint8_t* pix, std::int64_t wp, std::int64_t b, std::int64_t w, Bits& seen,
+// rb is the row of b (wp > 2, so that an offset of more than one is a step down a row).
+template <class Pixels>
+void walk(const Pixels pix, std::int64_t wp, std::int64_t b, std::int64_t w, std::int64_t rb, Bits& seen,
           std::vector<std::int64_t>& bs, std::vector<std::int64_t>& ws) {
     const std::int64_t b0 = b, w0 = w;
+    std::int64_t base = rb * wp;
     bs.push_back(b);
     ws.push_back(w);
     while (true) {
@@ -41,12 +68,25 @@ void walk(const std::uint8_t* pix, std::int64_t wp, std::int64_t b, std::int64_t
         else if (d == wp - 1) off = -1;
         else if (d == 1 - wp) off = 1;
         else throw std::runtime_error("corridors: a portal is not a lattice edge");
-        std::int64_t t = b + off;
+        const std::int64_t step = row_step(off);
+        std::int64_t t = b + off, rt = rb + step, bt = base + step * wp;
         if (d == 1) seen.set(b);
         else if (d == -1) seen.set(w);
-        else if ((d == wp || d == -wp) && pix[t] == 0 && pix[t + d]) t += d;
-        if (pix[t]) b = t;
-        else w = t;
+        else if ((d == wp || d == -wp) && pix.at(t, rt, bt) == 0) {
+            const std::int64_t down = row_step(d);
+            if (pix.at(t + d, rt + down, bt + down * wp)) {
+                t += d;
+                rt += down;
+                bt += down * wp;
+            }
+        }
+        if (pix.at(t, rt, bt)) {
+            b = t;
+            rb = rt;
+            base = bt;
+        } else {
+            w = t;
+        }
         if (b == b0 && w == w0) return;
         bs.push_back(b);
         ws.push_back(w);
@@ -142,9 +182,64 @@ py::tuple corridors(const ByteArray& padded) {
                 const bool outer = pix[s + 1] != 0;
                 const std::int64_t b = outer ? s + 1 : s, w = outer ? s : s + 1;
                 const auto first = static_cast<std::int64_t>(bs.size());
-                walk(pix, wp, b, w, seen, bs, ws);
+                walk(PaddedPixels{pix}, wp, b, w, r, seen, bs, ws);
                 table.insert(table.end(), {first, static_cast<std::int64_t>(bs.size()), outer ? 1 : 0, b});
             }
+        }
+    }
+    return py::make_tuple(to_array(bs, 1).reshape({static_cast<py::ssize_t>(bs.size())}),
+                          to_array(ws, 1).reshape({static_cast<py::ssize_t>(ws.size())}), to_array(table, 4));
+}
+
+py::tuple mask_corridors(const ByteArray& mask) {
+    if (mask.ndim() != 2) throw std::invalid_argument("mask_corridors: a 2-D 0/1 mask");
+    const std::int64_t h = mask.shape(0), w = mask.shape(1), wp = w + 2, hp = h + 2;
+    const std::uint8_t* m = mask.data();
+    const MaskPixels pix{m, h, w, wp};
+    Bits seen(static_cast<std::size_t>(hp * wp));
+    std::vector<std::int64_t> bs, ws, table;
+    {
+        py::gil_scoped_release release;
+        // rows 1..h of the padded frame; column c compares padded pixels c and c + 1, i.e. mask columns c - 1
+        // and c, with the padding's zero before column 0 and after column w - 1 (rows 0 and h + 1 are empty)
+        for (std::int64_t r = 1; r <= h && w > 0; ++r) {
+            const std::uint8_t* row = m + (r - 1) * w;
+            const std::int64_t base = r * wp;
+            // column c of the padded frame compares mask columns c - 1 and c (the padding's zero before column 0
+            // and after column w - 1); rows 0 and h + 1 of the padded frame are empty
+            auto portal = [&](std::int64_t c, bool outer) {
+                const std::int64_t s = base + c;
+                if (seen.get(s)) return;
+                const std::int64_t b = outer ? s + 1 : s, wt = outer ? s : s + 1;
+                const auto first = static_cast<std::int64_t>(bs.size());
+                walk(pix, wp, b, wt, r, seen, bs, ws);
+                table.insert(table.end(), {first, static_cast<std::int64_t>(bs.size()), outer ? 1 : 0, b});
+            };
+            if (row[0]) portal(0, true);
+            std::int64_t c = 1;
+            while (c < w) {
+                // sixteen, then eight pixels at a time where nothing changes (most of the image)
+                while (c + 16 <= w) {
+                    std::uint64_t h0, n0, h1, n1;
+                    std::memcpy(&h0, row + c - 1, 8);
+                    std::memcpy(&n0, row + c, 8);
+                    std::memcpy(&h1, row + c + 7, 8);
+                    std::memcpy(&n1, row + c + 8, 8);
+                    if ((h0 ^ n0) | (h1 ^ n1)) break;
+                    c += 16;
+                }
+                while (c + 8 <= w) {
+                    std::uint64_t here, next;
+                    std::memcpy(&here, row + c - 1, 8);
+                    std::memcpy(&next, row + c, 8);
+                    if (here != next) break;
+                    c += 8;
+                }
+                if (c >= w) break;
+                if (row[c - 1] != row[c]) portal(c, row[c] != 0);
+                ++c;
+            }
+            if (row[w - 1]) portal(w, false);
         }
     }
     return py::make_tuple(to_array(bs, 1).reshape({static_cast<py::ssize_t>(bs.size())}),

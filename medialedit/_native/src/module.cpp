@@ -15,6 +15,9 @@ PYBIND11_MODULE(_core, m) {
           "locate(a, b, points) -> int8 (k,): 1 inside the figure bounded by a[i] -> b[i], 0 outside, -1 unsure.");
     m.def("corridors", &medialedit::corridors, py::arg("padded"),
           "corridors(padded) -> (bs, ws, table): the portals of every corridor of a padded 0/1 mask.");
+    m.def("mask_corridors", &medialedit::mask_corridors, py::arg("mask"),
+          "mask_corridors(mask) -> (bs, ws, table): corridors(padded) of the mask padded with one background pixel "
+          "all round, read from the mask itself.");
     m.def("closed_paths", &medialedit::closed_paths, py::arg("bflat"), py::arg("wflat"), py::arg("wp"),
           py::arg("table"), "closed_paths(bflat, wflat, wp, table) -> (points, offsets): each corridor's funnel.");
     m.def("corridor_loops", &medialedit::corridor_loops, py::arg("points"), py::arg("offsets"), py::arg("white"),

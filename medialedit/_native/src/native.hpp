@@ -21,6 +21,10 @@ py::tuple voronoi(const IntArray& a, const IntArray& b);
 // The corridors of a padded 0/1 mask: black and white ends of every portal, corridor after corridor.
 py::tuple corridors(const ByteArray& padded);
 
+// The same corridors read from the (h, w) 0/1 mask itself, in the padded frame (flat index row * (w + 2) + col of
+// the mask with one background pixel all round), without making the padded copy.
+py::tuple mask_corridors(const ByteArray& mask);
+
 // The shortest closed path (funnel) of every corridor.
 py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_t wp, const IntArray& table);
 

@@ -127,15 +127,13 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
     arr = np.asarray(mask)
     if arr.ndim != 2:
         raise FigureError(f"a figure mask must be two-dimensional, not of shape {arr.shape}")
-    h, w = arr.shape
-    wp = w + 2
-    padded = np.empty((h + 2, wp), dtype=np.uint8)  # the border zeroed alone: no page is written twice
-    padded[0] = padded[-1] = 0
-    padded[:, 0] = padded[:, -1] = 0
-    padded[1:-1, 1:-1] = arr.astype(bool, copy=False).view(np.uint8)
-    bflat, wflat, table = _lattice.corridor_table(padded)
+    wp = arr.shape[1] + 2
+    pixels = np.ascontiguousarray(arr.astype(bool, copy=False)).view(np.uint8)
+    bflat, wflat, table = _lattice.mask_corridor_table(pixels)
     holes_filled = hole_pixels = 0
+    padded = None  # the padded copy of the mask, made only when holes are filled or labels are needed
     if np.count_nonzero(table[:, 2] == 0) > max_holes:
+        padded = _lattice.pad(pixels)
         holes_filled, hole_pixels = _fill_smallest_holes(padded, max(0, int(max_holes)))
         bflat, wflat, table = _lattice.corridor_table(padded)
     traced, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, table)
@@ -149,7 +147,7 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
         figure, repaired = (parts[0] if len(parts) == 1 else shapely.multipolygons(parts)), False
     else:
         shells, holes, split = _loops(traced, table, wflat)
-        figure, repaired = _assemble(shells, holes, padded, split=split)
+        figure, repaired = _assemble(shells, holes, _lattice.pad(pixels) if padded is None else padded, split=split)
         parts = shapely.get_parts(figure)
     if repaired:
         # An overlay joined or cut rings: count over every corridor point.

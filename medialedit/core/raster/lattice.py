@@ -108,6 +108,46 @@ def corridor_table(padded: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return bs, ws, np.array(corridors, dtype=np.int64).reshape(-1, 4)
 
 
+def mask_corridor_table(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`corridor_table` of the mask padded with one background pixel all round, in the padded frame.
+
+    Parameters
+    ----------
+    mask : numpy.ndarray
+        (H, W) uint8 mask, 1 = black, C-contiguous.
+
+    Returns
+    -------
+    tuple
+        ``(bs, ws, table)`` as :func:`corridor_table` gives them for the padded mask; the native core reads the
+        mask itself (no padded copy of the image), the pure path pads it.
+    """
+    if _native.core is not None:
+        return _native.core.mask_corridors(np.ascontiguousarray(mask, dtype=np.uint8))
+    return corridor_table(pad(mask))
+
+
+def pad(mask: np.ndarray) -> np.ndarray:
+    """The (H + 2, W + 2) uint8 copy of a 0/1 mask with one background pixel all round.
+
+    Parameters
+    ----------
+    mask : numpy.ndarray
+        (H, W) bool or 0/1 mask.
+
+    Returns
+    -------
+    numpy.ndarray
+        The padded mask (a new array).
+    """
+    h, w = mask.shape
+    padded = np.empty((h + 2, w + 2), dtype=np.uint8)  # the border zeroed alone: no page is written twice
+    padded[0] = padded[-1] = 0
+    padded[:, 0] = padded[:, -1] = 0
+    padded[1:-1, 1:-1] = mask
+    return padded
+
+
 def closed_paths(
     bflat: np.ndarray, wflat: np.ndarray, wp: int, corridors: list[Corridor] | np.ndarray
 ) -> list[list[tuple[int, int]]] | FlatPaths:
