@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon
+from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.deform.fragment import tangent_direction
@@ -312,10 +312,15 @@ def split_at(
     ring = rings[ring1]
     arc_a = _arc(ring, s1, s2, c1, c2)
     arc_b = _arc(ring, s2, s1, c2, c1)
-    closed_a = _polygon(np.vstack([arc_a, o[None]]))
-    closed_b = _polygon(np.vstack([arc_b, o[None]]))
+    closed_a, simple_a = _polygon(np.vstack([arc_a, o[None]]))
+    closed_b, simple_b = _polygon(np.vstack([arc_b, o[None]]))
     probe_pt = shapely.Point(probe)
     inside = [g for g in (closed_a, closed_b) if g.covers(probe_pt)]
+    simple = None
+    if simple_a and simple_b and ring1 == 0 and len(inside) == 1:
+        simple = _simple_split(parts, k, closed_a, closed_b, inside[0], np.vstack([c1, o, c2]))
+    if simple is not None:
+        return simple[0], simple[1], b
     moving: BaseGeometry = Polygon()
     if not inside:
         # C1 and C2 on a hole's ring with the moving side away from the arc between them (the base of a
@@ -389,8 +394,39 @@ def _thinned(figure: Figure) -> Figure:
     return thinned(figure)
 
 
-def _polygon(coords: np.ndarray) -> BaseGeometry:
+def _simple_split(
+    parts: list[Polygon], k: int, closed_a: Polygon, closed_b: Polygon, moving_shell: Polygon, radii: np.ndarray
+) -> tuple[Polygon, BaseGeometry] | None:
+    """(moving, rest) without an overlay when C1 and C2 lie on the outline of the cut component ``parts[k]``
+    and both closed arcs are simple polygons as built (:func:`_polygon` did not repair them).
+
+    The radii C1-O-C2 lie in the joint's disk, inside the figure, so the two closed arcs split the component's
+    outline exactly (``closed ∩ component`` is the closed arc itself, the component without it the other); a
+    hole meets neither radius, so it lies wholly in one of them and goes with it. The other components stay in
+    the rest as they are. None (the overlays decide) when a hole touches a radius or a piece is not valid.
+    """
+    other_shell = closed_b if moving_shell is closed_a else closed_a
+    holes = list(parts[k].interiors)
+    mine: list = []
+    theirs: list = []
+    if holes:
+        rings = np.asarray(holes, dtype=object)
+        if shapely.intersects(rings, shapely.linestrings(radii)).any():
+            return None
+        firsts = shapely.points(np.array([h.coords[0] for h in holes]))
+        for hole, in_moving in zip(holes, shapely.covers(moving_shell, firsts).tolist(), strict=True):
+            (mine if in_moving else theirs).append(hole)
+    moving = Polygon(moving_shell.exterior, mine) if mine else moving_shell
+    other = Polygon(other_shell.exterior, theirs) if theirs else other_shell
+    if moving.area <= 0.0 or other.area <= 0.0 or (holes and not (moving.is_valid and other.is_valid)):
+        return None
+    rest = other if len(parts) == 1 else MultiPolygon([*parts[:k], other, *parts[k + 1 :]])
+    return moving, rest
+
+
+def _polygon(coords: np.ndarray) -> tuple[BaseGeometry, bool]:
+    """The polygon of ``coords`` made valid, and whether it was valid as built."""
     poly = Polygon(coords)
     if not poly.is_valid:
-        poly = polygonal_part(shapely.make_valid(poly))
-    return poly
+        return polygonal_part(shapely.make_valid(poly)), False
+    return poly, True

@@ -48,8 +48,10 @@ def test_a_cut_without_tangent_points_is_thinned_by_default_too(angle):
 def test_a_closed_arc_that_crosses_itself_is_made_a_valid_polygonal_piece():
     """The closed arc (ring arc plus the centre) of a cut may cross itself; the piece made of it is valid."""
     bow = np.array([(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)])
-    piece = _polygon(bow)
+    piece, as_built = _polygon(bow)
     assert piece.is_valid and piece.geom_type in ("Polygon", "MultiPolygon")
     assert math.isclose(piece.area, 50.0)  # two triangles of 25
+    assert not as_built  # repaired: the cut must not take it as one of its two simple pieces
     square = np.array([(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)])
-    assert _polygon(square).equals(shapely.Polygon(square))
+    square_piece, as_built = _polygon(square)
+    assert square_piece.equals(shapely.Polygon(square)) and as_built
