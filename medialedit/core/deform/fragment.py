@@ -18,7 +18,7 @@ import numpy as np
 
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint
-from medialedit.core.medial.walk import fragment_minimum
+from medialedit.core.medial.walk import fragment_minimum, node_minima
 from medialedit.core.shape import point_segment_distance
 
 
@@ -112,20 +112,47 @@ def _edge_distances(skeleton: Skeleton, target: np.ndarray) -> np.ndarray:
     for all edges at once and kept per target: every side of every candidate joint is measured against the
     same target.
     """
+    return _measured(skeleton, target)["edges"]
+
+
+def _measured(skeleton: Skeleton, target: np.ndarray) -> dict:
+    """What is kept per skeleton and target: the per-edge distances (``"edges"``), and once asked for, the
+    per-node minima for :func:`~medialedit.core.medial.walk.fragment_minimum` (``"nodes"``) and, edge by edge,
+    the distance to an edge walked from its end to its start (``"backward"``)."""
     cache = skeleton.__dict__.setdefault("_edge_distances", {})
     key = (float(target[0]), float(target[1]))
     found = cache.get(key)
     if found is None:
-        counts = np.maximum(np.diff(np.asarray(skeleton.edge_offsets)) - 1, 0)
-        a, b = _edge_segments(skeleton, np.arange(len(counts)))
-        found = np.full(len(counts), np.inf)
-        if len(a):
-            d = point_segment_distance(target, a, b)
-            has = counts > 0
-            found[has] = np.minimum.reduceat(d, (np.cumsum(counts) - counts)[has])
         if len(cache) >= _CACHED_TARGETS:
             cache.clear()
-        cache[key] = found
+        a, b, has, starts = _all_chords(skeleton)
+        distances = np.full(len(has), np.inf)
+        if len(a):
+            distances[has] = np.minimum.reduceat(point_segment_distance(target, a, b), starts)
+        found = cache[key] = {"edges": distances, "backward": {}}
+    return found
+
+
+def _all_chords(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The chords (a, b) of all edges, edge after edge, which edges have one, and where each such edge's chords
+    start; made once per skeleton."""
+    found = skeleton.__dict__.get("_all_chords")
+    if found is None:
+        counts = np.maximum(np.diff(np.asarray(skeleton.edge_offsets)) - 1, 0)
+        a, b = _edge_segments(skeleton, np.arange(len(counts)))
+        has = counts > 0
+        found = skeleton.__dict__["_all_chords"] = (a, b, has, (np.cumsum(counts) - counts)[has])
+    return found
+
+
+def _backward(skeleton: Skeleton, measured: dict, e: int, target: np.ndarray) -> float:
+    """The distance from ``target`` to edge e's chords walked from its end to its start, as :func:`_edge_part`
+    gives the part of a node's side that runs against its edge; kept per target and edge."""
+    found = measured["backward"].get(e)
+    if found is None:
+        part = np.asarray(skeleton.edge_points(e), dtype=float)[::-1, :2]
+        found = float(np.min(point_segment_distance(target, part[:-1], part[1:]))) if len(part) > 1 else np.inf
+        measured["backward"][e] = found
     return found
 
 
@@ -153,7 +180,16 @@ def fragment_distance(skeleton: Skeleton, point: SkeletonPoint, side: Side, targ
     float
         The distance; inf when the fragment has no chord.
     """
-    d = fragment_minimum(skeleton, point, side, _edge_distances(skeleton, target))
+    measured = _measured(skeleton, target)
+    if "nodes" not in measured:
+        measured["nodes"] = node_minima(skeleton, measured["edges"])
+    d = fragment_minimum(skeleton, point, side, measured["edges"], measured["nodes"])
+    if point.node is not None:
+        # the part is the whole edge, in its order or turned (as _edge_part makes it): its chords are the edge's
+        e = int(side.edge)
+        if bool(getattr(side, "forward", int(side.towards) == int(skeleton.edge_nodes[e, 1]))):
+            return min(d, float(measured["edges"][e]))
+        return min(d, _backward(skeleton, measured, e, target))
     part = _edge_part(skeleton, point, side)[:, :2]
     if len(part) > 1:
         d = min(d, float(np.min(point_segment_distance(target, part[:-1], part[1:]))))

@@ -263,7 +263,10 @@ def resolve_joint(skeleton: Skeleton, x: float, y: float, tx: float, ty: float, 
     nodes = np.asarray(skeleton.nodes, dtype=float)
     d = np.hypot(nodes[:, 0] - x, nodes[:, 1] - y)
     radius = np.asarray(skeleton.node_radius, dtype=float)
-    order = [int(k) for k in np.argsort(d) if d[k] <= snap and int(k) != first.node and radius[k] >= MIN_JOINT_RADIUS]
+    by_distance = np.argsort(d)
+    near = (d <= snap) & (radius >= MIN_JOINT_RADIUS)
+    near[first.node] = False
+    order = by_distance[near[by_distance]].tolist()
     # made one at a time, nearest first: most searches end at the first candidate
     candidates = itertools.chain((skeleton.node_point(k) for k in order), (skeleton.nearest_point(x, y, snap=0.0),))
     fallback = Joint(first, side)

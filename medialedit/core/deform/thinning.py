@@ -49,11 +49,13 @@ def thinned(figure: Figure) -> Figure:
         The thinned figure, or ``figure`` itself when nothing went.
     """
     out = thin_figure(figure)
-    return figure if out is figure else normalize_figure(out)
+    return figure if out is figure else normalize_figure(out, valid=True)  # thin_figure has tested it
 
 
 def thin_figure(figure: Figure, tolerance: float = THIN_TOLERANCE, *, fixed: Sequence[Figure] = ()) -> Figure:
     """The figure with the vertices that carry no shape at ``tolerance`` removed from every ring.
+
+    Every ring is thinned as :func:`thin_ring` thins it, all rings at once (:func:`_thin_rings`).
 
     Parameters
     ----------
@@ -71,27 +73,82 @@ def thin_figure(figure: Figure, tolerance: float = THIN_TOLERANCE, *, fixed: Seq
         The thinned figure (valid), or ``figure`` itself when nothing was removed or when thinning would make
         it invalid (two rings brought within the tolerance of each other crossing).
     """
-    known = None
+    parts = shapely.get_parts(figure)
+    rings, part_of = shapely.get_rings(parts, return_index=True)
+    xy, ring_of = shapely.get_coordinates(rings, return_index=True)
+    size = np.bincount(ring_of, minlength=len(rings)) - 1  # without the closing repeat
+    open_ = np.ones(len(xy), dtype=bool)
+    open_[np.cumsum(size + 1) - 1] = False
+    xy, ring_of = xy[open_], ring_of[open_]
+    movable = None
     if fixed:
-        xy = np.concatenate([shapely.get_coordinates(g) for g in fixed])
-        known = xy[:, 0] + 1j * xy[:, 1]
-    polygons, changed = [], False
-    for part in shapely.get_parts(figure):
-        rings = []
-        for ring in (part.exterior, *part.interiors):
-            coords = np.asarray(ring.coords)[:-1, :2]
-            movable = None
-            if known is not None:
-                new = ~np.isin(coords[:, 0] + 1j * coords[:, 1], known)
-                movable = new | np.roll(new, 1) | np.roll(new, -1)
-            kept = thin_ring(coords, tolerance, movable)
-            changed |= len(kept) < len(coords)
-            rings.append(kept)
-        polygons.append(Polygon(rings[0], rings[1:]))
-    if not changed:
+        known = np.concatenate([shapely.get_coordinates(g) for g in fixed])
+        new = ~np.isin(xy[:, 0] + 1j * xy[:, 1], known[:, 0] + 1j * known[:, 1])
+        prv, nxt = _ring_neighbours(ring_of)
+        movable = new | new[prv] | new[nxt]
+    kept = _thin_rings(xy, ring_of, tolerance, movable)
+    if kept.all():
         return figure
+    rings = np.split(xy[kept], np.cumsum(np.bincount(ring_of[kept]))[:-1]) if len(rings) > 1 else [xy[kept]]
+    bounds = np.concatenate([[0], np.cumsum(np.bincount(part_of))]).tolist()  # each part's rings: shell, holes
+    polygons = [Polygon(rings[i], rings[i + 1 : j]) for i, j in zip(bounds[:-1], bounds[1:], strict=True)]
     out = polygons[0] if len(polygons) == 1 else MultiPolygon(polygons)
     return out if out.is_valid else figure
+
+
+def _ring_neighbours(ring_of: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The positions of the previous and the next vertex in the same ring, for vertices listed ring after ring
+    (``ring_of`` their non-decreasing ring numbers); each ring is closed (its first vertex follows its last)."""
+    pos = np.arange(len(ring_of))
+    first = np.ones(len(ring_of), dtype=bool)
+    first[1:] = ring_of[1:] != ring_of[:-1]
+    last = np.ones(len(ring_of), dtype=bool)
+    last[:-1] = first[1:]
+    start, end = np.flatnonzero(first), np.flatnonzero(last)
+    rank = np.cumsum(first) - 1
+    return np.where(first, end[rank], pos - 1), np.where(last, start[rank], pos + 1)
+
+
+def _thin_rings(pts: np.ndarray, ring_of: np.ndarray, tolerance: float, movable: np.ndarray | None) -> np.ndarray:
+    """:func:`thin_ring` of every ring at once: which of the vertices (listed ring after ring, ``ring_of`` their
+    ring numbers) are kept.
+
+    Each pass is :func:`thin_ring`'s pass on every ring, with the kept vertices linked to their neighbours (a
+    removed vertex's neighbours are joined; two neighbours never go in one pass) and the bounds made again only
+    where a removal changed what they are made of (the two neighbours). A ring whose pass would remove nothing, or
+    leave fewer than three vertices, keeps what it has (:func:`thin_ring` stops there: that ring's next pass would
+    be the same), and the passes go on while some ring changes.
+    """
+    pts = np.asarray(pts, dtype=float)
+    lattice = np.all(pts == np.rint(pts), axis=1)
+    movable = ~lattice if movable is None else np.asarray(movable, dtype=bool) & ~lattice
+    n_rings = int(ring_of[-1]) + 1 if len(ring_of) else 0
+    length = np.bincount(ring_of, minlength=n_rings)
+    prv, nxt = _ring_neighbours(ring_of)
+    error = np.zeros(len(pts))  # error[k]: the bound for the side from vertex k to the next kept vertex
+    kept = np.ones(len(pts), dtype=bool)
+
+    def bounds(k: np.ndarray) -> np.ndarray:
+        at = _segment_distance(pts[k], pts[prv[k]], pts[nxt[k]]) + np.maximum(error[prv[k]], error[k])
+        return np.where(movable[k] & (at < tolerance), at, np.inf)
+
+    bound = bounds(np.arange(len(pts))) if movable.any() else np.full(len(pts), np.inf)
+    while True:
+        go = np.flatnonzero(np.isfinite(bound) & (bound < bound[prv]) & (bound <= bound[nxt]))
+        count = np.bincount(ring_of[go], minlength=n_rings)
+        # thin_ring stops at a pass that removes nothing or would leave fewer than three vertices (so it needs four)
+        take = (count > 0) & (length - count >= 3)
+        go = go[take[ring_of[go]]]
+        if len(go) == 0:
+            return kept
+        before, after = prv[go], nxt[go]
+        error[before] = bound[go]
+        nxt[before], prv[after] = after, before
+        movable[go] = kept[go] = False
+        bound[go] = np.inf
+        length -= np.bincount(ring_of[go], minlength=n_rings)
+        touched = np.concatenate([before, after])
+        bound[touched] = bounds(touched)
 
 
 def thin_ring(ring: np.ndarray, tolerance: float = THIN_TOLERANCE, movable: np.ndarray | None = None) -> np.ndarray:

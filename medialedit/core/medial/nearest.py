@@ -5,6 +5,11 @@ finds the chords that can hold the nearest point; the pieces owning them are the
 straight piece by clamped projection, an arc by solving its cubic, see
 :func:`medialedit.core.medial.parabola.project_on_arc`). Chords stray at most ``CHORD_TOLERANCE`` from their
 arcs, which bounds how far the candidates may be from the best chord.
+
+Making the tree costs as much as a few hundred queries, and most skeletons are asked only once or twice (an
+edit's joint on the skeleton before it): the first :data:`BRUTE_QUERIES` queries of a skeleton find the same
+chords without it (:func:`_near_chords`: the nearest helper point of a chord is one of the two around the
+query's projection on it), and the tree is made only when queries keep coming (the editor's hover).
 """
 
 from __future__ import annotations
@@ -23,6 +28,8 @@ if TYPE_CHECKING:
 
 #: Spacing (px) of the helper points along chords in the nearest-point search tree.
 TREE_SPACING = 2.0
+#: Queries of a skeleton answered without the tree (the tree is made for the next one).
+BRUTE_QUERIES = 3
 
 
 class ChordTree(NamedTuple):
@@ -43,6 +50,32 @@ class ChordTree(NamedTuple):
     starts: np.ndarray
 
 
+def chord_starts(points: np.ndarray, edge_offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The chords between consecutive samples of the same edge, and how many parts their helper points cut them in.
+
+    Parameters
+    ----------
+    points : (P, 3) array
+        The skeleton's samples (x, y, r), edge after edge.
+    edge_offsets : (E + 1,) int array
+        Edge e's samples are ``points[edge_offsets[e]:edge_offsets[e + 1]]``.
+
+    Returns
+    -------
+    starts : (C,) int64 array
+        The first sample of each chord; the chord ends at the next sample.
+    parts : (C,) int64 array
+        Its helper points are ``a + (b - a) k / parts`` for k = 0 .. parts (at most ``TREE_SPACING`` apart).
+    """
+    n_edges = len(edge_offsets) - 1
+    edge_of_point = np.repeat(np.arange(n_edges), np.diff(edge_offsets))
+    i = np.arange(len(points) - 1)
+    starts = i[edge_of_point[:-1] == edge_of_point[1:]]
+    a = points[starts, :2]
+    b = points[starts + 1, :2]
+    return starts, np.maximum(1, np.ceil(np.hypot(*(b - a).T) / TREE_SPACING).astype(np.int64))
+
+
 def chord_tree(points: np.ndarray, edge_offsets: np.ndarray) -> ChordTree:
     """The helper points along the chords between consecutive samples of the same edge.
 
@@ -58,13 +91,9 @@ def chord_tree(points: np.ndarray, edge_offsets: np.ndarray) -> ChordTree:
     ChordTree
         The tree, each helper point's chord and the chords' first samples.
     """
-    n_edges = len(edge_offsets) - 1
-    edge_of_point = np.repeat(np.arange(n_edges), np.diff(edge_offsets))
-    i = np.arange(len(points) - 1)
-    starts = i[edge_of_point[:-1] == edge_of_point[1:]]
+    starts, m = chord_starts(points, edge_offsets)
     a = points[starts, :2]
     b = points[starts + 1, :2]
-    m = np.maximum(1, np.ceil(np.hypot(*(b - a).T) / TREE_SPACING).astype(np.int64))
     chord = np.repeat(np.arange(len(starts)), m + 1)
     k = np.arange(len(chord)) - np.repeat(np.cumsum(m + 1) - (m + 1), m + 1)
     t = (k / m[chord])[:, None]
@@ -91,7 +120,7 @@ def nearest_point(sk: Skeleton, x: float, y: float, *, snap: float = 0.0) -> Ske
     """
     q = np.array([float(x), float(y)])
     dn, kn = sk._node_tree.query(q)
-    if (snap > 0 and dn <= snap) or len(sk._chord_tree.starts) == 0:
+    if (snap > 0 and dn <= snap) or len(_chords(sk)[0]) == 0:
         return sk.node_point(int(kn), dn)
     d, p, pt, tp = _nearest_on_pieces(sk, q)
     e = int(sk.piece_edge[p])
@@ -109,11 +138,44 @@ def nearest_point(sk: Skeleton, x: float, y: float, *, snap: float = 0.0) -> Ske
     )
 
 
+def _chords(sk: Skeleton) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`chord_starts` of the skeleton, made once and kept on it."""
+    cache = sk.__dict__
+    if "_chords" not in cache:
+        cache["_chords"] = chord_starts(sk.points, sk.edge_offsets)
+    return cache["_chords"]
+
+
+def _near_chords(sk: Skeleton, q: np.ndarray) -> np.ndarray:
+    """The chords with a helper point within ``d0 + TREE_SPACING / 2`` of q, d0 the distance from q to the nearest
+    helper point: what the tree finds, without the tree (for the first queries of a skeleton, see the module
+    docstring). Helper points lie evenly along a chord, so the nearest one to q is one of the two around q's
+    projection on the chord; they are made with the tree's own arithmetic."""
+    starts, m = _chords(sk)
+    if "_chord_tree" in sk.__dict__ or sk.__dict__.get("_brute_queries", 0) >= BRUTE_QUERIES:
+        tree, chord, _ = sk._chord_tree
+        d0, _ = tree.query(q)
+        return np.unique(chord[tree.query_ball_point(q, d0 + 0.5 * TREE_SPACING + 1e-9)])
+    sk.__dict__["_brute_queries"] = sk.__dict__.get("_brute_queries", 0) + 1
+    a = sk.points[starts, :2]
+    b = sk.points[starts + 1, :2]
+    d = b - a
+    length2 = d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]
+    along = ((q[0] - a[:, 0]) * d[:, 0] + (q[1] - a[:, 1]) * d[:, 1]) / np.where(length2 > 0, length2, 1.0)
+    k0 = np.clip(np.floor(np.clip(along, 0.0, 1.0) * m), 0, m)
+    nearest2 = np.full(len(starts), np.inf)
+    for k in (k0, np.minimum(k0 + 1, m)):
+        t = (k / m)[:, None]
+        h = a * (1 - t) + b * t
+        nearest2 = np.minimum(nearest2, (h[:, 0] - q[0]) ** 2 + (h[:, 1] - q[1]) ** 2)
+    r = np.sqrt(nearest2.min()) + 0.5 * TREE_SPACING + 1e-9
+    return np.flatnonzero(nearest2 <= r * r)
+
+
 def _nearest_on_pieces(sk: Skeleton, q: np.ndarray) -> tuple[float, int, np.ndarray, float]:
     """(distance, piece, point, parameter) of the nearest point of the pieces whose chords come near q."""
-    tree, chord, starts = sk._chord_tree
-    d0, _ = tree.query(q)
-    near = np.unique(chord[tree.query_ball_point(q, d0 + 0.5 * TREE_SPACING + 1e-9)])
+    starts, _ = _chords(sk)
+    near = _near_chords(sk, q)
     a = sk.points[starts[near], :2]
     b = sk.points[starts[near] + 1, :2]
     dc = point_segment_distance(q, a, b)

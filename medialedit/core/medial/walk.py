@@ -264,37 +264,66 @@ def _subtree_ends(order: np.ndarray, pos: np.ndarray, parent: np.ndarray) -> np.
     return last[pos] + 1
 
 
-def _reach_ranges(sk: Skeleton, f: _Forest, far: int, blocked: int) -> tuple[list[tuple[int, int]], np.ndarray]:
-    """The preorder ranges that make up the component of ``far`` once ``blocked`` is removed, and the other
-    ends of the non-loop edges at ``blocked``."""
+def _reach_ranges(sk: Skeleton, f: _Forest, far: int, blocked: int) -> list[tuple[int, int]]:
+    """The preorder ranges that make up the component of ``far`` once ``blocked`` is removed (a node has a few
+    edges: they are looked at one by one)."""
     start, _ = sk._incidence
     b = blocked
     pb, eb = int(f.pos[b]), int(f.end[b])
-    root = int(f.root[b])
-    nbrs = f.other[start[b] : start[b + 1]]
-    nbrs = nbrs[nbrs != b]
-    children = np.unique(nbrs[f.parent[nbrs] == b])
-    # a child's subtree stays joined to the rest of the tree when a non-tree edge from it reaches above b
-    joined = np.array([f.up[f.pos[c] : f.end[c]].min() < pb for c in children.tolist()], dtype=bool)
     pf = int(f.pos[far])
-    inside = (f.pos[children] <= pf) & (pf < f.end[children])
-    if inside.any() and not joined[inside][0]:
-        c = int(children[inside][0])
-        return [(int(f.pos[c]), int(f.end[c]))], nbrs
-    ranges = [(int(f.pos[root]), pb), (eb, int(f.end[root]))]
-    return ranges + [(int(f.pos[c]), int(f.end[c])) for c in children[joined].tolist()], nbrs
+    children = sorted({m for m in f.other[start[b] : start[b + 1]].tolist() if m != b and int(f.parent[m]) == b})
+    joined = []
+    for c in children:
+        lo, hi = int(f.pos[c]), int(f.end[c])
+        # a child's subtree stays joined to the rest of the tree when a non-tree edge from it reaches above b
+        if int(f.up[lo:hi].min()) < pb:
+            joined.append((lo, hi))
+        elif lo <= pf < hi:
+            return [(lo, hi)]
+    root = int(f.root[b])
+    return [(int(f.pos[root]), pb), (eb, int(f.end[root])), *joined]
 
 
 def _forest_reach(sk: Skeleton, f: _Forest, far: int, blocked: int) -> tuple[np.ndarray, bool]:
     """:func:`reached_nodes` from the forest: the component of ``far`` once ``blocked`` is removed."""
-    ranges, nbrs = _reach_ranges(sk, f, far, blocked)
     seen = np.zeros(sk.n_nodes, dtype=bool)
-    for lo, hi in ranges:
+    for lo, hi in _reach_ranges(sk, f, far, blocked):
         seen[f.order[lo:hi]] = True
-    return seen, int(np.count_nonzero(seen[nbrs])) >= 2
+    start, _ = sk._incidence
+    nbrs = f.other[start[blocked] : start[blocked + 1]]
+    return seen, int(np.count_nonzero(seen[nbrs[nbrs != blocked]])) >= 2
 
 
-def fragment_minimum(sk: Skeleton, point: SkeletonPoint, side: Side, values: np.ndarray) -> float:
+def node_minima(sk: Skeleton, values: np.ndarray) -> np.ndarray | None:
+    """The per-node minima that :func:`fragment_minimum` reads, made once for many questions about ``values``.
+
+    Parameters
+    ----------
+    sk : Skeleton
+        The skeleton.
+    values : (E,) float array
+        One value per edge.
+
+    Returns
+    -------
+    (N,) float array or None
+        By preorder position of the skeleton's forest: the smallest value over the edges at that node (inf for a
+        node without edges); None when the skeleton has no forest (the walks then answer).
+    """
+    forest = _forest(sk)
+    if forest is None:
+        return None
+    start, items = sk._incidence
+    at = values[items]
+    has = np.diff(start) > 0
+    per_node = np.full(sk.n_nodes, np.inf)
+    per_node[has] = np.minimum.reduceat(at, start[:-1][has]) if len(at) else np.inf
+    return per_node[forest.order]
+
+
+def fragment_minimum(
+    sk: Skeleton, point: SkeletonPoint, side: Side, values: np.ndarray, minima: np.ndarray | None = None
+) -> float:
     """The smallest of per-edge ``values`` over the whole edges of the fragment other than the side's own edge.
 
     ``values[e]`` for e in :func:`walk_fragment`'s ``edges`` without ``side.edge``, read off the forest's ranges
@@ -310,6 +339,8 @@ def fragment_minimum(sk: Skeleton, point: SkeletonPoint, side: Side, values: np.
         One of ``sk.sides(point)``.
     values : (E,) float array
         One value per edge.
+    minima : (N,) float array or None, optional
+        ``node_minima(sk, values)``, when many sides are measured against the same values (None: made here).
 
     Returns
     -------
@@ -329,19 +360,15 @@ def fragment_minimum(sk: Skeleton, point: SkeletonPoint, side: Side, values: np.
     if forest is None or u == v:
         edges = walk_fragment(sk, point, side).edges
         return float(values[edges[edges != e]].min(initial=np.inf))
+    by_pos = node_minima(sk, values) if minima is None else minima
+    assert by_pos is not None  # there is a forest, so there are minima
     far = int(side.towards)
     blocked = int(point.node) if point.node is not None else (u if side.forward else v)
     start, items = sk._incidence
-    at = values[items]
-    has = np.diff(start) > 0
-    per_node = np.full(sk.n_nodes, np.inf)
-    per_node[has] = np.minimum.reduceat(at, start[:-1][has]) if len(at) else np.inf
-    by_pos = per_node[forest.order]
     pf = int(forest.pos[far])
-    at_far = items[start[far] : start[far + 1]]
-    best = float(values[at_far[at_far != e]].min(initial=np.inf))  # the far node's edges but the side's own
-    ranges, _ = _reach_ranges(sk, forest, far, blocked)
-    for lo, hi in ranges:
+    # the far node's edges but the side's own
+    best = float(min((values[g] for g in items[start[far] : start[far + 1]].tolist() if g != e), default=np.inf))
+    for lo, hi in _reach_ranges(sk, forest, far, blocked):
         if lo <= pf < hi:
             best = min(best, float(by_pos[lo:pf].min(initial=np.inf)), float(by_pos[pf + 1 : hi].min(initial=np.inf)))
         elif lo < hi:

@@ -16,7 +16,7 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from medialedit.core.errors import FigureError
-from medialedit.core.shape.rings import clean_ring
+from medialedit.core.shape.rings import clean_ring, rings_kept
 
 #: Largest absolute coordinate a figure may have, in pixels (the exact Voronoi stage works in 32-bit integers).
 MAX_COORDINATE = 1_000_000.0
@@ -65,13 +65,16 @@ def figure_from_points(points: np.ndarray | list) -> Figure:
     return normalize_figure(geom)
 
 
-def normalize_figure(geom: BaseGeometry) -> Figure:
+def normalize_figure(geom: BaseGeometry, *, valid: bool | None = None) -> Figure:
     """``geom`` as a figure: valid, polygonal parts only, slivers dropped, collinear vertices removed, oriented.
 
     Parameters
     ----------
     geom : BaseGeometry
         Any shapely geometry (an overlay's result, a drawn polygon, ...).
+    valid : bool or None, optional
+        Whether ``geom`` is known to be valid (``geom.is_valid``), when the caller has just tested it; None: it
+        is tested here.
 
     Returns
     -------
@@ -85,17 +88,19 @@ def normalize_figure(geom: BaseGeometry) -> Figure:
     """
     if geom is None or geom.is_empty:
         raise FigureError("the figure is empty")
-    if not geom.is_valid:
+    known = bool(geom.is_valid) if valid is None else bool(valid)
+    if not known:
         geom = shapely.make_valid(geom)
-    polygons = []
-    for part in shapely.get_parts(polygonal_part(geom)):
-        cleaned = _clean_polygon(part)
-        if cleaned is not None:
-            polygons.append(cleaned)
+    parts = shapely.get_parts(polygonal_part(geom))
+    if shapely.has_z(geom):
+        polygons, ok = [q for q in map(_clean_polygon, parts) if q is not None], False
+    else:
+        # the parts of a valid Polygon or MultiPolygon that cleaning leaves as they were need no second test
+        polygons, ok = _clean_polygons(parts, known and isinstance(geom, Polygon | MultiPolygon))
     if not polygons:
         raise FigureError("the figure has zero area")
     result = polygons[0] if len(polygons) == 1 else MultiPolygon(polygons)
-    if not result.is_valid:
+    if not ok and not result.is_valid:
         # Cleaning can make touching parts overlap by a hair; one more repair settles it.
         result = polygonal_part(shapely.make_valid(result))
         parts = [p for p in shapely.get_parts(result) if p.area >= SLIVER_AREA]
@@ -163,6 +168,60 @@ def polygonal_part(geom: BaseGeometry) -> Polygon | MultiPolygon:
     return polys[0] if len(polys) == 1 else MultiPolygon(polys)
 
 
+def _clean_polygons(parts: np.ndarray, trusted: bool) -> tuple[list[Polygon], bool]:
+    """:func:`_clean_polygon` of every part, all rings cleaned in one :func:`rings_kept` call; and whether the
+    figure made of the kept polygons is known to be valid (``trusted``: the parts come from a valid Polygon or
+    MultiPolygon, so a part that cleaning leaves as it was is valid, and so is a MultiPolygon of such parts).
+    A part left as it was is returned itself (the same coordinates as the polygon made again)."""
+    parts = parts[shapely.area(parts) >= SLIVER_AREA]
+    if len(parts) == 0:
+        return [], False
+    rings, part_of = shapely.get_rings(parts, return_index=True)
+    xy, ring_of = shapely.get_coordinates(rings, return_index=True)
+    size = np.bincount(ring_of, minlength=len(rings)) - 1  # without the closing repeat
+    keep = np.ones(len(xy), dtype=bool)
+    keep[np.cumsum(size + 1) - 1] = False
+    xy, ring_of = xy[keep], ring_of[keep]
+    kept = rings_kept(xy, np.concatenate([[0], np.cumsum(size)]), tolerance=1e-12)
+    left = np.bincount(ring_of[kept], minlength=len(rings))
+    ok, changed = left >= 3, left < size
+    cleaned = rings.copy()
+    redo = ok & changed
+    if redo.any():
+        sel = kept & redo[ring_of]
+        cleaned[redo] = shapely.linearrings(xy[sel], indices=(np.cumsum(redo) - 1)[ring_of[sel]])
+    shell = np.concatenate([[True], part_of[1:] != part_of[:-1]])
+    hole = ok & ~shell
+    if hole.any():
+        ok[hole] = shapely.area(shapely.polygons(cleaned[hole])) >= SLIVER_AREA
+    has_shell = ok[shell]
+    same = (np.bincount(part_of, weights=(~ok | changed).astype(np.float64), minlength=len(parts)) == 0) & has_shell
+    polygons = parts.copy()
+    again = has_shell & ~same
+    if again.any():
+        rebuilt = ok & again[part_of]
+        polygons[again] = shapely.polygons(cleaned[rebuilt], indices=(np.cumsum(again) - 1)[part_of[rebuilt]])
+        has_shell[again] = shapely.area(polygons[again]) >= SLIVER_AREA
+    polygons, same = polygons[has_shell], same[has_shell]
+    known = same & trusted
+    valid = known.copy()
+    valid[~known] = shapely.is_valid(polygons[~known])
+    out, flags = [], []
+    for q, k, v in zip(polygons.tolist(), known.tolist(), valid.tolist(), strict=True):
+        r = q if v else _repaired(q)
+        if r is not None:
+            out.append(r)
+            flags.append((k, v))
+    # one polygon: valid as tested (or known); several: only parts left as they were are known not to overlap
+    whole = flags[0][1] if len(out) == 1 else bool(out) and all(k for k, _ in flags)
+    return out, whole
+
+
+def _repaired(poly: Polygon) -> Polygon | None:
+    """An invalid cleaned polygon's largest part after ``buffer(0)``, or None when that has no area."""
+    return None if poly.buffer(0).area < SLIVER_AREA else _largest(poly.buffer(0))
+
+
 def _clean_polygon(poly: Polygon) -> Polygon | None:
     if poly.area < SLIVER_AREA:
         return None
@@ -177,9 +236,7 @@ def _clean_polygon(poly: Polygon) -> Polygon | None:
     cleaned = Polygon(shell, holes)
     if cleaned.area < SLIVER_AREA:
         return None
-    if not cleaned.is_valid:
-        return None if cleaned.buffer(0).area < SLIVER_AREA else _largest(cleaned.buffer(0))
-    return cleaned
+    return cleaned if cleaned.is_valid else _repaired(cleaned)
 
 
 def _largest(geom: BaseGeometry) -> Polygon:
