@@ -421,7 +421,9 @@ def _simple_split(
     if moving.area <= 0.0 or other.area <= 0.0 or (holes and not (moving.is_valid and other.is_valid)):
         return None
     rest = other if len(parts) == 1 else MultiPolygon([*parts[:k], other, *parts[k + 1 :]])
-    return moving, rest
+    # oriented as GEOS's overlays give their results (exteriors clockwise in (x, y) numbers): the same rings as
+    # the overlay path, for whoever walks them
+    return shapely.orient_polygons(moving, exterior_cw=True), shapely.orient_polygons(rest, exterior_cw=True)
 
 
 def _polygon(coords: np.ndarray) -> tuple[BaseGeometry, bool]:

@@ -70,6 +70,11 @@ def test_the_shortcut_cuts_the_same_pieces_as_the_overlays(name, i, j):
     assert fast.moving.intersection(fast.rest).area < 1e-6
     assert abs(fast.moving.area + fast.rest.area - figure.area) < 1e-6 * figure.area
     assert fast.moving.is_valid and fast.rest.is_valid
+    # oriented as the overlays orient their results (their rings are walked by renderers and tests alike)
+    for a, b in ((fast.moving, slow.moving), (fast.rest, slow.rest)):
+        ours = [p.exterior.is_ccw for p in shapely.get_parts(a)]
+        theirs = [p.exterior.is_ccw for p in shapely.get_parts(b)]
+        assert set(ours) == set(theirs) == {False}
     for angle in (25.0, -40.0):
         a, b = fast.result(angle), slow.result(angle)
         assert shapely.symmetric_difference(a, b).area < 1e-3
