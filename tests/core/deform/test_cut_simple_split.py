@@ -18,6 +18,7 @@ from shapely.geometry import MultiPolygon, Polygon, box
 
 import medialedit.core.deform.cut as cut_module
 from medialedit.core.deform import cut_fragment, resolve_joint
+from medialedit.core.deform.thinning import THIN_TOLERANCE
 from medialedit.core.errors import MedialEditError
 from medialedit.core.medial import build_skeleton
 from medialedit.core.raster import figure_mask, read_image, trace_boundary
@@ -76,8 +77,10 @@ def test_the_shortcut_cuts_the_same_pieces_as_the_overlays(name, i, j):
         theirs = [p.exterior.is_ccw for p in shapely.get_parts(b)]
         assert set(ours) == set(theirs) == {False}
     for angle in (25.0, -40.0):
-        a, b = fast.result(angle), slow.result(angle)
-        assert shapely.symmetric_difference(a, b).area < 1e-3
+        # the same union; thinned, each within THIN_TOLERANCE of it (the rings may start elsewhere)
+        a, b = fast.result(angle, thin=False), slow.result(angle, thin=False)
+        assert shapely.symmetric_difference(a, b).area < 1e-6
+        assert fast.result(angle).hausdorff_distance(slow.result(angle)) <= 2 * THIN_TOLERANCE
 
 
 def _split(figure):
