@@ -10,7 +10,7 @@ and reaching with two joints (:func:`cut_reach`, :class:`ReachCut`, :func:`two_l
 
 from medialedit.core.deform.bend import MAX_BEND, MIN_LINKS, BendCut, bend_links, bend_weights, cut_bend
 from medialedit.core.deform.chain import ChainCut, ChainPose, cut_chain
-from medialedit.core.deform.cut import DISK_CHORD_ERROR, Cut, cut_fragment, rotate_fragment, split_at
+from medialedit.core.deform.cut import DISK_CHORD_ERROR, Cut, cut_fragment, rotate_fragment
 from medialedit.core.deform.fragment import fragment_segments, rest_arc_degrees
 from medialedit.core.deform.hover import Hovered, hover
 from medialedit.core.deform.joint import (
@@ -25,6 +25,7 @@ from medialedit.core.deform.joint import (
 )
 from medialedit.core.deform.pick import Selection, pick
 from medialedit.core.deform.reach import ReachCut, ReachSolution, cut_reach, two_link
+from medialedit.core.deform.split import split_at
 
 __all__ = [
     "DISK_CHORD_ERROR",

@@ -28,9 +28,10 @@ import shapely
 from shapely.geometry import Polygon
 from shapely.geometry.base import BaseGeometry
 
-from medialedit.core.deform.cut import DISK_CHORD_ERROR, Cut, _disk_through, _thinned, cut_fragment, split_at
+from medialedit.core.deform.cut import DISK_CHORD_ERROR, Cut, _disk_through, _thinned, cut_fragment
 from medialedit.core.deform.fragment import tangent_direction
 from medialedit.core.deform.joint import MIN_JOINT_RADIUS, Joint, check_finite, corner_message, loop_message
+from medialedit.core.deform.split import split_at
 from medialedit.core.errors import DeformationError
 from medialedit.core.medial import Skeleton
 from medialedit.core.shape import Figure, disk, normalize_figure, polygonal_part, rotate_geometry, rotation_matrix

@@ -1,4 +1,4 @@
-"""split_at without overlays (medialedit.core.deform.cut._simple_split): when the cut component has no hole and
+"""split_at without overlays (medialedit.core.deform.split._simple_split): when the cut component has no hole and
 both closed arcs are simple, the moving part and the rest are the closed arcs themselves. Oracle: the overlay
 path (``closed arc ∩ component`` and ``figure − moving``, forced by switching the shortcut off) over random
 joints and targets of real silhouettes and of a figure with several components; the pieces cover the same
@@ -16,7 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from shapely.geometry import MultiPolygon, Polygon, box
 
-import medialedit.core.deform.cut as cut_module
+import medialedit.core.deform.split as split_module
 from medialedit.core.deform import cut_fragment, resolve_joint
 from medialedit.core.deform.thinning import THIN_TOLERANCE
 from medialedit.core.errors import MedialEditError
@@ -48,7 +48,7 @@ def _cut_both_ways(name: str, i: int, j: int, monkeypatch):
         return None
     calls = []
     with monkeypatch.context() as m:
-        m.setattr(cut_module, "_simple_split", lambda *a: calls.append(a) or None)
+        m.setattr(split_module, "_simple_split", lambda *a: calls.append(a) or None)
         slow = cut_fragment(sk, jt)
     return fast, slow, calls
 
@@ -84,14 +84,14 @@ def test_the_shortcut_cuts_the_same_pieces_as_the_overlays(name, i, j):
 
 
 def _split(figure):
-    return cut_module.split_at(figure, (200.0, 20.0), 20.0, np.array([200.0, 0.0]), np.array([200.0, 40.0]),
+    return split_module.split_at(figure, (200.0, 20.0), 20.0, np.array([200.0, 0.0]), np.array([200.0, 40.0]),
                                np.array([1.0, 0.0]))
 
 
 def test_the_shortcut_on_a_bar_with_holes_and_several_components(monkeypatch):
     taken = []
-    original = cut_module._simple_split
-    monkeypatch.setattr(cut_module, "_simple_split", lambda *a: taken.append(original(*a)) or taken[-1])
+    original = split_module._simple_split
+    monkeypatch.setattr(split_module, "_simple_split", lambda *a: taken.append(original(*a)) or taken[-1])
     bar = box(0, 0, 300, 40)
     moving, rest, _ = _split(bar)
     assert taken[-1] is not None
@@ -115,8 +115,8 @@ def test_a_hole_on_a_radius_goes_through_the_overlays(monkeypatch):
     """A hole that the radius O-C2 runs into (a disk that is not truly inscribed): the shortcut declines and the
     overlays cut the hole's piece off; a cut on a hole's own ring never takes the shortcut."""
     taken = []
-    original = cut_module._simple_split
-    monkeypatch.setattr(cut_module, "_simple_split", lambda *a: taken.append(original(*a)) or taken[-1])
+    original = split_module._simple_split
+    monkeypatch.setattr(split_module, "_simple_split", lambda *a: taken.append(original(*a)) or taken[-1])
     on_radius = Polygon(box(0, 0, 300, 40).exterior.coords, [box(198, 25, 202, 30).exterior.coords])
     moving, rest, _ = _split(on_radius)
     assert taken[-1] is None
@@ -125,7 +125,7 @@ def test_a_hole_on_a_radius_goes_through_the_overlays(monkeypatch):
     taken.clear()
     ring_hole = Polygon(box(0, 0, 100, 100).exterior.coords, [box(20, 20, 80, 80).exterior.coords])
     try:
-        cut_module.split_at(ring_hole, (50.0, 10.0), 10.0, np.array([50.0, 0.0]), np.array([50.0, 20.0]),
+        split_module.split_at(ring_hole, (50.0, 10.0), 10.0, np.array([50.0, 0.0]), np.array([50.0, 20.0]),
                             np.array([1.0, 0.0]))
     except MedialEditError:  # whatever the overlays say, the shortcut was not asked
         pass

@@ -13,7 +13,7 @@ import pytest
 import shapely
 
 from medialedit.core.deform import cut_fragment, resolve_joint, rotate_fragment
-from medialedit.core.deform.cut import _polygon
+from medialedit.core.deform.split import _polygon
 from medialedit.core.deform.thinning import THIN_TOLERANCE
 from medialedit.core.medial import build_skeleton
 from medialedit.core.shape import figure_from_points
