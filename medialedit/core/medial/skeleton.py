@@ -31,7 +31,7 @@ from medialedit.core.medial.graph import incidence
 from medialedit.core.medial.nearest import ChordTree, chord_tree, nearest_point
 from medialedit.core.medial.points import Side, SkeletonPoint, Walk
 from medialedit.core.medial.walk import walk_fragment
-from medialedit.core.shape import project_on_segments
+from medialedit.core.shape import project_point
 
 
 @dataclass(frozen=True, eq=False)
@@ -247,8 +247,7 @@ class Skeleton:
         ndarray (k, 2)
             One foot per site, in the order given.
         """
-        s = self.sites[np.asarray(sites, dtype=np.int64)]
-        return project_on_segments(xy, s[:, 0:2], s[:, 2:4])[0]
+        return project_point(float(xy[0]), float(xy[1]), self.sites[np.asarray(sites, dtype=np.int64)])
 
     def _node_pieces(self, node: int) -> list[tuple[int, bool]]:
         """(piece, leaves forward) of the pieces at a node: an edge's first piece if it starts there, its last

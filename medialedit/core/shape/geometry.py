@@ -173,6 +173,34 @@ def project_on_segments(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> tup
     return a + t[..., None] * ab, t
 
 
+def project_point(x: float, y: float, segments: np.ndarray) -> np.ndarray:
+    """The feet of one point on a few segments, in scalar arithmetic: :func:`project_on_segments`'s numbers.
+
+    The same IEEE operations in the same order as the array version (so the same feet, bit for bit), without
+    numpy's cost per call, which dominates for the two or three sites of a skeleton point.
+
+    Parameters
+    ----------
+    x, y : float
+        The point, in pixels.
+    segments : (k, 4) array
+        Rows (x0, y0, x1, y1); a zero-length segment projects the point onto its end.
+
+    Returns
+    -------
+    (k, 2) float64 array
+        The foot on each segment.
+    """
+    out = np.empty((len(segments), 2))
+    for i, (ax, ay, bx, by) in enumerate(np.asarray(segments, dtype=float).tolist()):
+        dx, dy = bx - ax, by - ay
+        ll = dx * dx + dy * dy
+        t = ((x - ax) * dx + (y - ay) * dy) / ll if ll > 0 else 0.0
+        t = min(max(t, 0.0), 1.0)
+        out[i, 0], out[i, 1] = ax + t * dx, ay + t * dy
+    return out
+
+
 def point_segment_distance(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Distances from points to segments a-b (row by row, broadcasting; a point segment has a == b).
 
