@@ -13,7 +13,8 @@ from medialedit.core.medial.parabola import CHORD_TOLERANCE
 from medialedit.core.medial.points import Side, SkeletonPoint, Walk
 from medialedit.core.medial.prune import prune
 from medialedit.core.medial.reconstruct import reconstruct, reconstruct_raster
-from medialedit.core.medial.segments import SegmentInput, prepare_input, segment_problems
+from medialedit.core.medial.segment_checks import segment_problems
+from medialedit.core.medial.segments import SegmentInput, prepare_input
 from medialedit.core.medial.skeleton import Skeleton
 from medialedit.core.medial.voronoi import Diagram, voronoi_diagram
 

@@ -12,11 +12,10 @@ import shapely
 from medialedit import _native
 from medialedit.core.errors import FigureError
 from medialedit.core.medial import prepare_input, segment_problems, segments
+from medialedit.core.medial.segment_checks import MAX_SCALED, _pair_orientations
 from medialedit.core.medial.segments import (
-    MAX_SCALED,
     SegmentInput,
     _from_integer_polygons,
-    _pair_orientations,
     _polygons,
     _split_and_check,
     _split_at_touches,

@@ -11,7 +11,8 @@ import pytest
 
 from medialedit import _native
 from medialedit.core.medial import segment_problems
-from medialedit.core.medial.segments import _any_duplicate, _rings_orientation
+from medialedit.core.medial.segment_checks import _any_duplicate
+from medialedit.core.medial.segments import _rings_orientation
 
 
 def test_an_empty_ring_at_the_end_has_no_orientation_and_breaks_nothing():

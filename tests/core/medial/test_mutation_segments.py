@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 from medialedit import _native
 from medialedit.core.errors import FigureError
 from medialedit.core.medial import prepare_input, segment_problems
-from medialedit.core.medial.segments import MAX_SCALED, _ring_area2, _rings_orientation
+from medialedit.core.medial.segment_checks import MAX_SCALED
+from medialedit.core.medial.segments import _ring_area2, _rings_orientation
 
 
 @pytest.fixture(params=["native", "pure"])

@@ -12,7 +12,8 @@ import shapely
 
 from medialedit.core.errors import FigureError
 from medialedit.core.medial import prepare_input, segment_problems
-from medialedit.core.medial.segments import MAX_SCALED, SCALE
+from medialedit.core.medial.segment_checks import MAX_SCALED
+from medialedit.core.medial.segments import SCALE
 
 
 def _segs(*pairs):

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from medialedit.core.medial import segment_problems
-from medialedit.core.medial.segments import MAX_SCALED, _any_duplicate
+from medialedit.core.medial.segment_checks import MAX_SCALED, _any_duplicate
 
 _coord = st.sampled_from([-MAX_SCALED, -1, 0, 1, 2, MAX_SCALED]) | st.integers(-MAX_SCALED, MAX_SCALED)
 

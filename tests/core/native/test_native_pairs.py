@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from medialedit.core.medial import prepare_input, segment_problems, segments
+from medialedit.core.medial import prepare_input, segment_checks, segment_problems
 from medialedit.core.raster import trace_boundary
 from tests.core.native._images import IMAGE_PARAMS, image_id, image_mask
 
@@ -56,7 +56,7 @@ def test_touching_boxes_pair_and_separate_ones_do_not(native):
 def test_pairs_and_prepared_input_on_images_match_the_pure_path(switch, name):
     figure = trace_boundary(image_mask(name)).figure
     a, b = prepare_input(figure).segments()
-    on_native, on_pure = switch(segments._pair_orientations, a, b)
+    on_native, on_pure = switch(segment_checks._pair_orientations, a, b)
     for g, e in zip(on_native, on_pure, strict=True):
         assert g.dtype == e.dtype and np.array_equal(g, e)
     pn, pp = switch(prepare_input, figure)
