@@ -194,8 +194,9 @@ def project_point(x: float, y: float, segments: np.ndarray) -> np.ndarray:
     out = np.empty((len(segments), 2))
     for i, (ax, ay, bx, by) in enumerate(np.asarray(segments, dtype=float).tolist()):
         dx, dy = bx - ax, by - ay
-        ll = dx * dx + dy * dy
-        t = ((x - ax) * dx + (y - ay) * dy) / ll if ll > 0 else 0.0
+        # numpy's sums over the last axis start from 0.0: the same, down to the sign of a zero
+        ll = 0.0 + dx * dx + dy * dy
+        t = (0.0 + (x - ax) * dx + (y - ay) * dy) / ll if ll > 0 else 0.0
         t = min(max(t, 0.0), 1.0)
         out[i, 0], out[i, 1] = ax + t * dx, ay + t * dy
     return out

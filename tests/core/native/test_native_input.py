@@ -158,6 +158,10 @@ def test_rounding_a_rotated_figure_keeps_it_valid_and_in_place(seed, angle, scal
         inp = prepare_input(figure)
     except FigureError:
         return
+    xy = shapely.get_coordinates(figure)
+    if np.all(xy == np.rint(xy)):  # no turn, no scale: an integer figure goes in as it is
+        assert inp.scale == 1.0 and inp.figure.equals(figure)
+        return
     assert inp.scale == SCALE
     out = inp.figure
     assert out.is_valid
