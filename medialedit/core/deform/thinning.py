@@ -29,7 +29,7 @@ import numpy as np
 import shapely
 from shapely.geometry import MultiPolygon, Polygon
 
-from medialedit.core.shape import Figure, normalize_figure
+from medialedit.core.shape import Figure, normalize_figure, ring_vertices
 
 #: How far thinning may move the boundary, px (Hausdorff distance; below the disk's chord error of 0.05 px).
 THIN_TOLERANCE = 0.04
@@ -74,12 +74,8 @@ def thin_figure(figure: Figure, tolerance: float = THIN_TOLERANCE, *, fixed: Seq
         it invalid (two rings brought within the tolerance of each other crossing).
     """
     parts = shapely.get_parts(figure)
-    rings, part_of = shapely.get_rings(parts, return_index=True)
-    xy, ring_of = shapely.get_coordinates(rings, return_index=True)
-    size = np.bincount(ring_of, minlength=len(rings)) - 1  # without the closing repeat
-    open_ = np.ones(len(xy), dtype=bool)
-    open_[np.cumsum(size + 1) - 1] = False
-    xy, ring_of = xy[open_], ring_of[open_]
+    flat = ring_vertices(parts)
+    part_of, xy, ring_of = flat.part_of, flat.xy, flat.ring_of
     movable = None
     if fixed:
         known = np.concatenate([shapely.get_coordinates(g) for g in fixed])
@@ -89,7 +85,7 @@ def thin_figure(figure: Figure, tolerance: float = THIN_TOLERANCE, *, fixed: Seq
     kept = _thin_rings(xy, ring_of, tolerance, movable)
     if kept.all():
         return figure
-    rings = np.split(xy[kept], np.cumsum(np.bincount(ring_of[kept]))[:-1]) if len(rings) > 1 else [xy[kept]]
+    rings = np.split(xy[kept], np.cumsum(np.bincount(ring_of[kept]))[:-1]) if len(flat.rings) > 1 else [xy[kept]]
     bounds = np.concatenate([[0], np.cumsum(np.bincount(part_of))]).tolist()  # each part's rings: shell, holes
     polygons = [Polygon(rings[i], rings[i + 1 : j]) for i, j in zip(bounds[:-1], bounds[1:], strict=True)]
     out = polygons[0] if len(polygons) == 1 else MultiPolygon(polygons)

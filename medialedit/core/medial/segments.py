@@ -18,7 +18,7 @@ import shapely.affinity
 from medialedit import _native
 from medialedit.core.errors import FigureError, SkeletonError
 from medialedit.core.medial.segment_checks import MAX_SCALED, _pair_orientations, _strictly_inside, segment_problems
-from medialedit.core.shape import rings_kept
+from medialedit.core.shape import ring_vertices, rings_kept
 
 SCALE_BITS = 10
 SCALE = float(2**SCALE_BITS)
@@ -131,16 +131,11 @@ def _from_integer_polygons(polys: list[shapely.Polygon], scale: float) -> Segmen
     vertices or no area is dropped, and with its exterior the whole polygon; exteriors end up counter-clockwise
     in (x, y) numbers and holes clockwise (a reversed ring keeps its first vertex last).
     """
-    rings, ring_poly = shapely.get_rings(np.asarray(polys, dtype=object), return_index=True)
-    sizes = shapely.get_num_coordinates(rings) - 1  # shapely rings repeat their first point at the end
-    coords = shapely.get_coordinates(rings)
-    closing = np.cumsum(sizes + 1) - 1
-    keep_coord = np.ones(len(coords), dtype=bool)
-    keep_coord[closing] = False
-    pts = np.rint(coords[keep_coord]).astype(np.int64)
+    rings, ring_poly, xy, ring_of, sizes = ring_vertices(np.asarray(polys, dtype=object))
+    pts = np.rint(xy).astype(np.int64)
     offsets = np.concatenate(([0], np.cumsum(sizes)))
     kept = np.flatnonzero(rings_kept(pts, offsets))
-    ring_of = np.repeat(np.arange(len(rings)), sizes)[kept]
+    ring_of = ring_of[kept]
     pts = pts[kept]
     counts = np.bincount(ring_of, minlength=len(rings))
     offsets = np.concatenate(([0], np.cumsum(counts)))

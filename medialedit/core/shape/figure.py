@@ -7,7 +7,7 @@ repeated vertices, no collinear vertices and no slivers (parts or holes under :d
 
 from __future__ import annotations
 
-from typing import TypeAlias
+from typing import NamedTuple, TypeAlias
 
 import numpy as np
 import shapely
@@ -148,6 +148,51 @@ def figure_rings(figure: Figure) -> list[np.ndarray]:
     return rings
 
 
+class RingVertices(NamedTuple):
+    """The rings of some polygons as flat arrays (:func:`ring_vertices`).
+
+    Parameters
+    ----------
+    rings : (R,) array of LinearRing
+        Each polygon's exterior, then its holes, polygon after polygon.
+    part_of : (R,) int array
+        The polygon of each ring.
+    xy : (n, 2) float array
+        The vertices in pixels, ring after ring, without the closing repeat.
+    ring_of : (n,) int array
+        The ring of each vertex.
+    size : (R,) int array
+        The vertices of each ring.
+    """
+
+    rings: np.ndarray
+    part_of: np.ndarray
+    xy: np.ndarray
+    ring_of: np.ndarray
+    size: np.ndarray
+
+
+def ring_vertices(polygons: np.ndarray) -> RingVertices:
+    """All rings of ``polygons`` (an array of Polygons) as one flat array of vertices, in a few vectorized calls.
+
+    Parameters
+    ----------
+    polygons : (P,) array of Polygon
+        Non-empty polygons.
+
+    Returns
+    -------
+    RingVertices
+        The rings, their polygons, their vertices without the closing repeats, and the counts.
+    """
+    rings, part_of = shapely.get_rings(polygons, return_index=True)
+    xy, ring_of = shapely.get_coordinates(rings, return_index=True)
+    size = np.bincount(ring_of, minlength=len(rings)) - 1  # shapely repeats each ring's first point at its end
+    keep = np.ones(len(xy), dtype=bool)
+    keep[np.cumsum(size + 1) - 1] = False
+    return RingVertices(rings, part_of, xy[keep], ring_of[keep], size)
+
+
 def polygonal_part(geom: BaseGeometry) -> Polygon | MultiPolygon:
     """Only the polygons of a geometry: overlays and repairs (``make_valid``, unions) may add lines and points.
 
@@ -176,12 +221,7 @@ def _clean_polygons(parts: np.ndarray, trusted: bool) -> tuple[list[Polygon], bo
     parts = parts[shapely.area(parts) >= SLIVER_AREA]
     if len(parts) == 0:
         return [], False
-    rings, part_of = shapely.get_rings(parts, return_index=True)
-    xy, ring_of = shapely.get_coordinates(rings, return_index=True)
-    size = np.bincount(ring_of, minlength=len(rings)) - 1  # without the closing repeat
-    keep = np.ones(len(xy), dtype=bool)
-    keep[np.cumsum(size + 1) - 1] = False
-    xy, ring_of = xy[keep], ring_of[keep]
+    rings, part_of, xy, ring_of, size = ring_vertices(parts)
     kept = rings_kept(xy, np.concatenate([[0], np.cumsum(size)]), tolerance=1e-12)
     left = np.bincount(ring_of[kept], minlength=len(rings))
     ok, changed = left >= 3, left < size
