@@ -29,41 +29,44 @@ EXAMPLES = Path(__file__).resolve().parents[3] / "examples"
 def _figure(name: str):
     if name == "two bars":
         return MultiPolygon([box(10, 10, 200, 40), box(10, 80, 120, 110)])
+    if name == "skimage horse":  # a silhouette nobody here drew, with a hole
+        from skimage import data
+
+        return trace_boundary(~data.horse().astype(bool)).figure
     return trace_boundary(figure_mask(read_image(EXAMPLES / f"{name}.png"))).figure
 
 
-FIGURES = {name: _figure(name) for name in ("hand", "lizard", "horse", "two bars")}
+FIGURES = {name: _figure(name) for name in ("hand", "lizard", "horse", "skimage horse", "two bars")}
 SKELETONS = {name: build_skeleton(f) for name, f in FIGURES.items()}
 
 
-def _cut_both_ways(name: str, i: int, j: int, monkeypatch):
+def _cut_both_ways(name: str, i: int, j: int):
+    """(cut with the shortcut, cut through the overlays, whether the shortcut made the first), or None when the
+    joint picked from the random numbers is refused."""
     sk = SKELETONS[name]
     pts = sk.points
     inner = pts[pts[:, 2] > 2.0]
     joint, target = inner[i % len(inner)], pts[j % len(pts)]
-    try:
-        jt = resolve_joint(sk, float(joint[0]), float(joint[1]), float(target[0]), float(target[1]))
-        fast = cut_fragment(sk, jt)
-    except MedialEditError:
-        return None
-    calls = []
-    with monkeypatch.context() as m:
-        m.setattr(split_module, "_simple_split", lambda *a: calls.append(a) or None)
+    original, made = split_module._simple_split, []
+    with pytest.MonkeyPatch.context() as m:
+        try:
+            jt = resolve_joint(sk, float(joint[0]), float(joint[1]), float(target[0]), float(target[1]))
+            m.setattr(split_module, "_simple_split", lambda *a: made.append(original(*a)) or made[-1])
+            fast = cut_fragment(sk, jt)
+        except MedialEditError:
+            return None
+        m.setattr(split_module, "_simple_split", lambda *a: None)
         slow = cut_fragment(sk, jt)
-    return fast, slow, calls
+    return fast, slow, any(r is not None for r in made)
 
 
 @given(st.sampled_from(sorted(FIGURES)), st.integers(0, 10**6), st.integers(0, 10**6))
 @settings(deadline=None, max_examples=60)
 def test_the_shortcut_cuts_the_same_pieces_as_the_overlays(name, i, j):
-    mp = pytest.MonkeyPatch()
-    try:
-        out = _cut_both_ways(name, i, j, mp)
-    finally:
-        mp.undo()
+    out = _cut_both_ways(name, i, j)
     if out is None:
         return
-    fast, slow, calls = out
+    fast, slow, _ = out
     figure = FIGURES[name]
     assert shapely.symmetric_difference(fast.moving, slow.moving).area < 1e-6
     assert shapely.symmetric_difference(fast.rest, slow.rest).area < 1e-6
@@ -81,6 +84,24 @@ def test_the_shortcut_cuts_the_same_pieces_as_the_overlays(name, i, j):
         a, b = fast.result(angle, thin=False), slow.result(angle, thin=False)
         assert shapely.symmetric_difference(a, b).area < 1e-6
         assert fast.result(angle).hausdorff_distance(slow.result(angle)) <= 2 * THIN_TOLERANCE
+
+
+def test_most_cuts_of_real_figures_take_the_shortcut_and_agree():
+    """Seeded joints of every figure: the shortcut is taken for most cuts (it is the common case, so the property
+    test above compares it with the overlays), and its pieces are the overlays' pieces."""
+    rng = np.random.default_rng(5)
+    taken = tried = 0
+    for name in sorted(FIGURES):
+        for i, j in rng.integers(0, 10**6, size=(12, 2)).tolist():
+            out = _cut_both_ways(name, i, j)
+            if out is None:
+                continue
+            fast, slow, shortcut = out
+            tried += 1
+            taken += shortcut
+            assert shapely.symmetric_difference(fast.moving, slow.moving).area < 1e-6
+            assert shapely.symmetric_difference(fast.rest, slow.rest).area < 1e-6
+    assert tried >= 30 and taken >= 0.6 * tried
 
 
 def _split(figure):

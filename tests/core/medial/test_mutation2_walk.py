@@ -9,16 +9,12 @@ written here, on seeded random multigraphs with loops, parallel edges and severa
 
 from __future__ import annotations
 
-from collections import deque
-from dataclasses import dataclass, field
-
 import numpy as np
 import pytest
 import shapely
 from scipy.sparse.csgraph import breadth_first_order
 
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint, walk
-from medialedit.core.medial.graph import incidence
 from medialedit.core.medial.walk import (
     _CACHED_NODES,
     WALK_DEPTH_FIRST,
@@ -29,40 +25,10 @@ from medialedit.core.medial.walk import (
     reached_nodes,
     walk_fragment,
 )
+from tests.core.medial._graphs import Graph, oracle
 
 
-@dataclass(eq=False)
-class _Graph:
-    """The parts of a skeleton that a walk reads."""
-
-    edge_nodes: np.ndarray
-    n_nodes: int
-    _incidence: tuple = field(init=False)
-
-    def __post_init__(self) -> None:
-        self._incidence = incidence(self.n_nodes, self.edge_nodes[:, 0], self.edge_nodes[:, 1])
-
-
-def _oracle(en: np.ndarray, n: int, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool]:
-    """Breadth-first from ``far``, never entering ``blocked``, never taking ``e``."""
-    seen = np.zeros(n, dtype=bool)
-    seen[far] = True
-    queue, returned = deque([far]), False
-    while queue:
-        k = queue.popleft()
-        for f in range(len(en)):
-            if f == e or k not in (en[f, 0], en[f, 1]):
-                continue
-            m = en[f, 1] if en[f, 0] == k else en[f, 0]
-            if m == blocked:
-                returned = True
-            elif not seen[m]:
-                seen[m] = True
-                queue.append(m)
-    return seen, returned
-
-
-def _random_graph(seed: int, n: int) -> _Graph:
+def _random_graph(seed: int, n: int) -> Graph:
     """A random spanning path cut in two, a few chords, loops and repeated edges."""
     rng = np.random.default_rng(seed)
     cut = int(rng.integers(1, n))
@@ -74,10 +40,10 @@ def _random_graph(seed: int, n: int) -> _Graph:
     if rng.random() < 0.5:
         k = int(rng.integers(n))
         pairs += [(k, k)]  # a loop edge
-    return _Graph(np.array(pairs, dtype=np.int64).reshape(-1, 2), n)
+    return Graph(np.array(pairs, dtype=np.int64).reshape(-1, 2), n)
 
 
-def _cases(g: _Graph):
+def _cases(g: Graph):
     """Every (edge, far, blocked) of a non-loop edge, both ways."""
     en = g.edge_nodes
     for e, (u, v) in enumerate(en.tolist()):
@@ -93,7 +59,7 @@ _GRAPHS = [_random_graph(s, n) for s, n in enumerate([3, 5, 8, 12, 20, WALK_DEPT
 def test_the_components_pass_is_the_breadth_first_walk(g):
     for e, far, blocked in _cases(g):
         seen, returned = _components(g, e, far, blocked)
-        want_seen, want_returned = _oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
+        want_seen, want_returned = oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
         assert seen.dtype == bool and np.array_equal(seen, want_seen), (e, far, blocked)
         assert returned is want_returned, (e, far, blocked)
 
@@ -102,7 +68,7 @@ def test_the_components_pass_is_the_breadth_first_walk(g):
 def test_the_depth_first_walk_is_the_breadth_first_walk_or_gives_up_past_its_size(g):
     for e, far, blocked in _cases(g):
         got = _depth_first(g, e, far, blocked)
-        want_seen, want_returned = _oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
+        want_seen, want_returned = oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
         if int(want_seen.sum()) > WALK_DEPTH_FIRST:
             assert got is None, (e, far, blocked)
             continue
@@ -114,7 +80,7 @@ def test_the_depth_first_walk_is_the_breadth_first_walk_or_gives_up_past_its_siz
 @pytest.mark.parametrize("size", [WALK_DEPTH_FIRST - 1, WALK_DEPTH_FIRST, WALK_DEPTH_FIRST + 1])
 def test_the_depth_first_walk_gives_up_exactly_past_walk_depth_first_nodes(size):
     # a path 0 - 1 - ... - size: leaving node 0 along edge 0 reaches exactly `size` nodes
-    g = _Graph(np.array([(k, k + 1) for k in range(size)], dtype=np.int64), size + 1)
+    g = Graph(np.array([(k, k + 1) for k in range(size)], dtype=np.int64), size + 1)
     got = _depth_first(g, 0, 1, 0)
     if size > WALK_DEPTH_FIRST:
         assert got is None
@@ -128,14 +94,14 @@ def test_reached_nodes_without_a_forest_falls_back_to_the_same_walks(g):
     g.__dict__["_forest"] = None  # as if the traversal had been refused
     for e, far, blocked in _cases(g):
         seen, returned = reached_nodes(g, e, far, blocked)
-        want_seen, want_returned = _oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
+        want_seen, want_returned = oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
         assert np.array_equal(seen, want_seen) and returned is want_returned, (e, far, blocked)
 
 
 def test_component_labels_are_cached_per_blocked_node_and_the_cache_stays_bounded():
     n = 3 * _CACHED_NODES
     en = np.array([(k, k + 1) for k in range(n - 1)], dtype=np.int64)
-    g = _Graph(en, n)
+    g = Graph(en, n)
     for b in range(1, n - 1):
         off = (en[:, 0] != b) & (en[:, 1] != b)
         labels = _labels_without(g, b, off)
@@ -149,7 +115,7 @@ def test_component_labels_are_cached_per_blocked_node_and_the_cache_stays_bounde
     assert len(g.__dict__["_labels_without"]) == (n - 3) % _CACHED_NODES + 1
 
 
-def _skeleton(g: _Graph) -> Skeleton:
+def _skeleton(g: Graph) -> Skeleton:
     """A skeleton with only the graph of ``g`` filled in (two samples per edge, one straight piece each)."""
     en, n = g.edge_nodes, g.n_nodes
     E = len(en)
@@ -172,7 +138,7 @@ def _inside(e: int) -> SkeletonPoint:
                          tangents=np.zeros((2, 2)), sites=(0, 0))
 
 
-def _joints(g: _Graph):
+def _joints(g: Graph):
     """(point, side, blocked, far) for both ends of every edge and both directions inside it (loops too)."""
     for e, (u, v) in enumerate(g.edge_nodes.tolist()):
         for forward in (True, False):
@@ -182,12 +148,12 @@ def _joints(g: _Graph):
             yield _inside(e), side, near, far
 
 
-def _want_edges(g: _Graph, e: int, far: int, blocked: int, partial: bool) -> np.ndarray:
+def _want_edges(g: Graph, e: int, far: int, blocked: int, partial: bool) -> np.ndarray:
     """The walk's edges from the oracle: every edge at a reached node, ``e`` itself only at a node joint."""
     en = g.edge_nodes
     if en[e, 0] == en[e, 1]:
         return np.array([] if partial else [e], dtype=np.int64)
-    seen, _ = _oracle(en, g.n_nodes, e, far, blocked)
+    seen, _ = oracle(en, g.n_nodes, e, far, blocked)
     edges = seen[en[:, 0]] | seen[en[:, 1]]
     edges[e] = not partial
     return np.flatnonzero(edges)
@@ -195,9 +161,9 @@ def _want_edges(g: _Graph, e: int, far: int, blocked: int, partial: bool) -> np.
 
 # graphs whose last node has no edge (an empty incidence range at the end) and with loop edges
 _LOOPY = [
-    _Graph(np.array([[0, 0]]), 2),
-    _Graph(np.array([[0, 1], [1, 1], [1, 2], [2, 0], [0, 0]]), 4),
-    _Graph(np.array([[0, 1], [1, 2], [2, 3], [3, 3], [1, 4], [4, 5], [5, 1], [2, 6]]), 8),
+    Graph(np.array([[0, 0]]), 2),
+    Graph(np.array([[0, 1], [1, 1], [1, 2], [2, 0], [0, 0]]), 4),
+    Graph(np.array([[0, 1], [1, 2], [2, 3], [3, 3], [1, 4], [4, 5], [5, 1], [2, 6]]), 8),
 ]
 
 
@@ -218,14 +184,14 @@ def test_walks_and_fragment_minima_match_the_breadth_first_walk(g, withheld):
             assert walk.edges.tolist() == want.tolist(), (point.node, point.edge, side)
             assert walk.partial_edge == (side.edge if partial else None)
             loop = g.edge_nodes[side.edge, 0] == g.edge_nodes[side.edge, 1]
-            assert walk.returned is (True if loop else _oracle(g.edge_nodes, g.n_nodes, side.edge, far, blocked)[1])
+            assert walk.returned is (True if loop else oracle(g.edge_nodes, g.n_nodes, side.edge, far, blocked)[1])
             rest = want[want != side.edge]
             expected = float(values[rest].min()) if len(rest) else np.inf
             assert fragment_minimum(sk, point, side, values) == expected, (point.node, point.edge, side)
 
 
 def test_a_loop_edge_walk_inside_the_loop_has_no_whole_edge():
-    sk = _skeleton(_Graph(np.array([[0, 1], [1, 1]]), 2))
+    sk = _skeleton(Graph(np.array([[0, 1], [1, 1]]), 2))
     for forward in (True, False):
         side = Side(1, 1, (0, 0), np.zeros((2, 2)), forward)
         walk = walk_fragment(sk, _inside(1), side)
@@ -238,7 +204,7 @@ def test_a_loop_edge_walk_inside_the_loop_has_no_whole_edge():
 
 
 def test_fragment_minimum_refuses_a_side_of_another_edge_with_the_walks_message():
-    sk = _skeleton(_Graph(np.array([[0, 1], [1, 2]]), 3))
+    sk = _skeleton(Graph(np.array([[0, 1], [1, 2]]), 3))
     side = Side(1, 2, (0, 0), np.zeros((2, 2)), True)
     with pytest.raises(ValueError, match="^the side does not belong to the point's edge$"):
         fragment_minimum(sk, _inside(0), side, np.zeros(2))
@@ -256,11 +222,11 @@ def _breadth_first(graph, start, directed=True, return_predecessors=True):
 def test_a_traversal_that_is_not_depth_first_is_refused_and_the_walks_fall_back(pairs, monkeypatch):
     # a breadth-first traversal from the virtual root makes every node a tree of its own: every edge then joins
     # two subtrees, which a depth-first forest never does; the forest is refused, never trusted
-    g = _Graph(np.array(pairs, dtype=np.int64), 1 + int(np.max(pairs)))
+    g = Graph(np.array(pairs, dtype=np.int64), 1 + int(np.max(pairs)))
     assert walk._make_forest(g) is not None
     monkeypatch.setattr(walk, "depth_first_order", _breadth_first)
     assert walk._make_forest(g) is None
     for e, far, blocked in _cases(g):
         seen, returned = reached_nodes(g, e, far, blocked)
-        want_seen, want_returned = _oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
+        want_seen, want_returned = oracle(g.edge_nodes, g.n_nodes, e, far, blocked)
         assert np.array_equal(seen, want_seen) and returned is want_returned, (e, far, blocked)

@@ -7,9 +7,6 @@ edge leaving it, the nodes reached with the node removed and whether an edge com
 
 from __future__ import annotations
 
-from collections import deque
-from dataclasses import dataclass, field
-
 import numpy as np
 import pytest
 from hypothesis import assume, given, settings
@@ -17,51 +14,13 @@ from hypothesis import strategies as st
 
 from medialedit.core.errors import FigureError
 from medialedit.core.medial import build_skeleton
-from medialedit.core.medial.graph import incidence
 from medialedit.core.medial.walk import _forest, fragment_minimum, reached_nodes
 from medialedit.core.raster import trace_boundary
-
-
-@dataclass(eq=False)
-class _Graph:
-    """The parts of a skeleton that a walk reads."""
-
-    edge_nodes: np.ndarray
-    n_nodes: int
-    _incidence: tuple = field(init=False)
-
-    def __post_init__(self) -> None:
-        self._incidence = incidence(self.n_nodes, self.edge_nodes[:, 0], self.edge_nodes[:, 1])
-
-
-def _oracle(en: np.ndarray, n: int, e: int, far: int, blocked: int) -> tuple[np.ndarray, bool]:
-    """Breadth-first from ``far``, never entering ``blocked``, never taking ``e``."""
-    seen = np.zeros(n, dtype=bool)
-    seen[far] = True
-    queue, returned = deque([far]), False
-    while queue:
-        k = queue.popleft()
-        for f in range(len(en)):
-            if f == e or k not in (en[f, 0], en[f, 1]):
-                continue
-            m = en[f, 1] if en[f, 0] == k else en[f, 0]
-            if m == blocked:
-                returned = True
-            elif not seen[m]:
-                seen[m] = True
-                queue.append(m)
-    return seen, returned
-
-
-@st.composite
-def _graphs(draw):
-    n = draw(st.integers(2, 14))
-    pairs = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=1, max_size=3 * n))
-    return _Graph(np.array(pairs, dtype=np.int64).reshape(-1, 2), n)
+from tests.core.medial._graphs import Graph, graphs, oracle
 
 
 @settings(max_examples=300, deadline=None)
-@given(_graphs())
+@given(graphs(14))
 def test_forest_walks_are_the_breadth_first_walks(g):
     assert _forest(g) is not None  # scipy's traversal is a true depth-first one: the fast path is the one tested
     en = g.edge_nodes
@@ -71,13 +30,13 @@ def test_forest_walks_are_the_breadth_first_walks(g):
             if far == b:
                 continue  # a loop edge: the walk settles it before searching
             seen, returned = reached_nodes(g, e, far, b)
-            want_seen, want_returned = _oracle(en, g.n_nodes, e, far, b)
+            want_seen, want_returned = oracle(en, g.n_nodes, e, far, b)
             assert np.array_equal(seen, want_seen), (b, e)
             assert returned == want_returned, (b, e)
 
 
 def test_a_parallel_edge_comes_back_and_a_bridge_does_not():
-    g = _Graph(np.array([[0, 1], [1, 2], [1, 2], [2, 3]]), 4)
+    g = Graph(np.array([[0, 1], [1, 2], [1, 2], [2, 3]]), 4)
     assert reached_nodes(g, 1, 2, 1)[1]  # the other edge 1-2 leads back to 1
     seen, returned = reached_nodes(g, 0, 0, 1)
     assert not returned and seen.tolist() == [True, False, False, False]

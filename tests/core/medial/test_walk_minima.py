@@ -7,39 +7,18 @@ once, against the same call without them and against the minimum over the walk's
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import numpy as np
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from medialedit.core.errors import FigureError
 from medialedit.core.medial import Side, SkeletonPoint, build_skeleton
-from medialedit.core.medial.graph import incidence
 from medialedit.core.medial.walk import fragment_minimum, node_minima, walk_fragment
 from medialedit.core.raster import trace_boundary
+from tests.core.medial._graphs import Graph, graphs
 
 
-@dataclass(eq=False)
-class _Graph:
-    """The parts of a skeleton that a walk reads."""
-
-    edge_nodes: np.ndarray
-    n_nodes: int
-    _incidence: tuple = field(init=False)
-
-    def __post_init__(self) -> None:
-        self._incidence = incidence(self.n_nodes, self.edge_nodes[:, 0], self.edge_nodes[:, 1])
-
-
-@st.composite
-def _graphs(draw):
-    n = draw(st.integers(2, 16))
-    pairs = draw(st.lists(st.tuples(st.integers(0, n - 1), st.integers(0, n - 1)), min_size=1, max_size=3 * n))
-    return _Graph(np.array(pairs, dtype=np.int64).reshape(-1, 2), n)
-
-
-def _node_sides(g: _Graph) -> list[tuple[SkeletonPoint, Side]]:
+def _node_sides(g: Graph) -> list[tuple[SkeletonPoint, Side]]:
     out = []
     en = g.edge_nodes
     for b in range(g.n_nodes):
@@ -52,7 +31,7 @@ def _node_sides(g: _Graph) -> list[tuple[SkeletonPoint, Side]]:
 
 
 @settings(max_examples=150, deadline=None)
-@given(_graphs(), st.integers(0, 2**32 - 1))
+@given(graphs(16), st.integers(0, 2**32 - 1))
 def test_fragment_minimum_with_kept_minima_is_the_walks_minimum(g, seed):
     values = np.random.default_rng(seed).permutation(len(g.edge_nodes)).astype(float)  # distinct: a wrong edge shows
     minima = node_minima(g, values)
@@ -65,7 +44,7 @@ def test_fragment_minimum_with_kept_minima_is_the_walks_minimum(g, seed):
 
 
 def test_node_minima_without_a_forest_is_none_and_the_walks_answer():
-    g = _Graph(np.array([[0, 1], [1, 2], [2, 0], [2, 3]]), 4)
+    g = Graph(np.array([[0, 1], [1, 2], [2, 0], [2, 3]]), 4)
     g.__dict__["_forest"] = None
     values = np.array([4.0, 3.0, 2.0, 1.0])
     assert node_minima(g, values) is None
