@@ -16,8 +16,8 @@ from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
 SOURCES = [
-    "voronoi.cpp", "kept.cpp", "funnel.cpp", "loops.cpp", "chains.cpp", "sampling.cpp", "pairs.cpp", "segments.cpp",
-    "module.cpp",
+    "voronoi.cpp", "kept.cpp", "funnel.cpp", "loops.cpp", "trace.cpp", "chains.cpp", "sampling.cpp", "pairs.cpp",
+    "segments.cpp", "module.cpp",
 ]
 HEADERS = ["native.hpp", "diagram.hpp"]
 SOURCE_DIR = os.path.join("medialedit", "_native", "src")

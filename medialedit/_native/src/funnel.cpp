@@ -4,6 +4,9 @@
 #include "native.hpp"
 
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <stdexcept>
 #include <vector>
 
@@ -191,59 +194,101 @@ py::tuple corridors(const ByteArray& padded) {
                           to_array(ws, 1).reshape({static_cast<py::ssize_t>(ws.size())}), to_array(table, 4));
 }
 
-py::tuple mask_corridors(const ByteArray& mask) {
-    if (mask.ndim() != 2) throw std::invalid_argument("mask_corridors: a 2-D 0/1 mask");
-    const std::int64_t h = mask.shape(0), w = mask.shape(1), wp = w + 2, hp = h + 2;
-    const std::uint8_t* m = mask.data();
+// The first column c' >= c (c >= 1) of a mask row where the pixel differs from the one on its left, or w when
+// there is none: most of an image does not change, so this runs sixteen pixels per comparison where it can.
+static std::int64_t next_change(const std::uint8_t* row, std::int64_t c, std::int64_t w) {
+#if defined(__SSE2__)
+    while (c + 32 <= w) {
+        const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + c - 1));
+        const __m128i b0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + c));
+        const __m128i a1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + c + 15));
+        const __m128i b1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + c + 16));
+        const unsigned same0 = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(a0, b0)));
+        const unsigned same1 = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpeq_epi8(a1, b1)));
+        const unsigned diff = ~(same0 | (same1 << 16));
+        if (diff) return c + __builtin_ctz(diff);
+        c += 32;
+    }
+#endif
+    while (c + 8 <= w) {
+        std::uint64_t here, next;
+        std::memcpy(&here, row + c - 1, 8);
+        std::memcpy(&next, row + c, 8);
+        if (here != next) break;
+        c += 8;
+    }
+    while (c < w && row[c - 1] == row[c]) ++c;
+    return c;
+}
+
+void scan_mask(const std::uint8_t* m, std::int64_t h, std::int64_t w, std::vector<std::int64_t>& bs,
+               std::vector<std::int64_t>& ws, std::vector<std::int64_t>& table) {
+    const std::int64_t wp = w + 2, hp = h + 2;
     const MaskPixels pix{m, h, w, wp};
     Bits seen(static_cast<std::size_t>(hp * wp));
+    // rows 1..h of the padded frame; column c compares padded pixels c and c + 1, i.e. mask columns c - 1 and c,
+    // with the padding's zero before column 0 and after column w - 1 (rows 0 and h + 1 are empty)
+    for (std::int64_t r = 1; r <= h && w > 0; ++r) {
+        const std::uint8_t* row = m + (r - 1) * w;
+        const std::int64_t base = r * wp;
+        auto portal = [&](std::int64_t c, bool outer) {
+            const std::int64_t s = base + c;
+            if (seen.get(s)) return;
+            const std::int64_t b = outer ? s + 1 : s, wt = outer ? s : s + 1;
+            const auto first = static_cast<std::int64_t>(bs.size());
+            walk(pix, wp, b, wt, r, seen, bs, ws);
+            table.insert(table.end(), {first, static_cast<std::int64_t>(bs.size()), outer ? 1 : 0, b});
+        };
+        if (row[0]) portal(0, true);
+        for (std::int64_t c = next_change(row, 1, w); c < w; c = next_change(row, c + 1, w)) portal(c, row[c] != 0);
+        if (row[w - 1]) portal(w, false);
+    }
+}
+
+py::tuple mask_corridors(const ByteArray& mask) {
+    if (mask.ndim() != 2) throw std::invalid_argument("mask_corridors: a 2-D 0/1 mask");
     std::vector<std::int64_t> bs, ws, table;
     {
         py::gil_scoped_release release;
-        // rows 1..h of the padded frame; column c compares padded pixels c and c + 1, i.e. mask columns c - 1
-        // and c, with the padding's zero before column 0 and after column w - 1 (rows 0 and h + 1 are empty)
-        for (std::int64_t r = 1; r <= h && w > 0; ++r) {
-            const std::uint8_t* row = m + (r - 1) * w;
-            const std::int64_t base = r * wp;
-            // column c of the padded frame compares mask columns c - 1 and c (the padding's zero before column 0
-            // and after column w - 1); rows 0 and h + 1 of the padded frame are empty
-            auto portal = [&](std::int64_t c, bool outer) {
-                const std::int64_t s = base + c;
-                if (seen.get(s)) return;
-                const std::int64_t b = outer ? s + 1 : s, wt = outer ? s : s + 1;
-                const auto first = static_cast<std::int64_t>(bs.size());
-                walk(pix, wp, b, wt, r, seen, bs, ws);
-                table.insert(table.end(), {first, static_cast<std::int64_t>(bs.size()), outer ? 1 : 0, b});
-            };
-            if (row[0]) portal(0, true);
-            std::int64_t c = 1;
-            while (c < w) {
-                // sixteen, then eight pixels at a time where nothing changes (most of the image)
-                while (c + 16 <= w) {
-                    std::uint64_t h0, n0, h1, n1;
-                    std::memcpy(&h0, row + c - 1, 8);
-                    std::memcpy(&n0, row + c, 8);
-                    std::memcpy(&h1, row + c + 7, 8);
-                    std::memcpy(&n1, row + c + 8, 8);
-                    if ((h0 ^ n0) | (h1 ^ n1)) break;
-                    c += 16;
-                }
-                while (c + 8 <= w) {
-                    std::uint64_t here, next;
-                    std::memcpy(&here, row + c - 1, 8);
-                    std::memcpy(&next, row + c, 8);
-                    if (here != next) break;
-                    c += 8;
-                }
-                if (c >= w) break;
-                if (row[c - 1] != row[c]) portal(c, row[c] != 0);
-                ++c;
-            }
-            if (row[w - 1]) portal(w, false);
-        }
+        scan_mask(mask.data(), mask.shape(0), mask.shape(1), bs, ws, table);
     }
     return py::make_tuple(to_array(bs, 1).reshape({static_cast<py::ssize_t>(bs.size())}),
                           to_array(ws, 1).reshape({static_cast<py::ssize_t>(ws.size())}), to_array(table, 4));
+}
+
+void shortest_paths(const std::int64_t* pb, const std::int64_t* pw, std::int64_t n, std::int64_t wp,
+                    const std::int64_t* pt, std::int64_t K, std::vector<std::int64_t>& points,
+                    std::vector<std::int64_t>& offsets) {
+    std::vector<Pt> bl(n), wh(n), path;
+    // flat index -> (column, row) without an integer division per point: the quotient from a double product,
+    // corrected by one either way (exact while indices stay far below 2**52)
+    const double inv = 1.0 / static_cast<double>(wp);
+    auto image_point = [wp, inv](std::int64_t k) {
+        std::int64_t q = static_cast<std::int64_t>(static_cast<double>(k) * inv);
+        std::int64_t r = k - q * wp;
+        if (r < 0) {
+            --q;
+            r += wp;
+        } else if (r >= wp) {
+            ++q;
+            r -= wp;
+        }
+        return Pt{r - 1, q - 1};
+    };
+    for (std::int64_t i = 0; i < n; ++i) {
+        bl[i] = image_point(pb[i]);
+        wh[i] = image_point(pw[i]);
+    }
+    offsets.assign(1, 0);
+    for (std::int64_t k = 0; k < K; ++k) {
+        funnel(bl, wh, pt[4 * k], pt[4 * k + 1], pt[4 * k + 2] != 0, path);
+        offsets.push_back(static_cast<std::int64_t>(path.size()));
+    }
+    points.resize(2 * path.size());
+    for (std::size_t i = 0; i < path.size(); ++i) {
+        points[2 * i] = path[i].x;
+        points[2 * i + 1] = path[i].y;
+    }
 }
 
 py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_t wp, const IntArray& table) {
@@ -252,50 +297,18 @@ py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_
     }
     if (table.ndim() != 2 || table.shape(1) != 4) throw std::invalid_argument("closed_paths: a (K, 4) table");
     const std::int64_t n = bflat.shape(0), K = table.shape(0);
-    const std::int64_t* pb = bflat.data();
-    const std::int64_t* pw = wflat.data();
     const std::int64_t* pt = table.data();
     for (std::int64_t k = 0; k < K; ++k) {
         if (pt[4 * k] < 0 || pt[4 * k] >= pt[4 * k + 1] || pt[4 * k + 1] > n) {
             throw std::invalid_argument("closed_paths: a corridor's portal range is out of bounds");
         }
     }
-    std::vector<Pt> path;
-    std::vector<std::int64_t> offsets{0};
+    std::vector<std::int64_t> points, offsets;
     {
         py::gil_scoped_release release;
-        std::vector<Pt> bl(n), wh(n);
-        // flat index -> (column, row) without an integer division per point: the quotient from a double
-        // product, corrected by one either way (exact while indices stay far below 2**52)
-        const double inv = 1.0 / static_cast<double>(wp);
-        auto image_point = [wp, inv](std::int64_t k) {
-            std::int64_t q = static_cast<std::int64_t>(static_cast<double>(k) * inv);
-            std::int64_t r = k - q * wp;
-            if (r < 0) {
-                --q;
-                r += wp;
-            } else if (r >= wp) {
-                ++q;
-                r -= wp;
-            }
-            return Pt{r - 1, q - 1};
-        };
-        for (std::int64_t i = 0; i < n; ++i) {
-            bl[i] = image_point(pb[i]);
-            wh[i] = image_point(pw[i]);
-        }
-        for (std::int64_t k = 0; k < K; ++k) {
-            funnel(bl, wh, pt[4 * k], pt[4 * k + 1], pt[4 * k + 2] != 0, path);
-            offsets.push_back(static_cast<std::int64_t>(path.size()));
-        }
+        shortest_paths(bflat.data(), wflat.data(), n, wp, pt, K, points, offsets);
     }
-    IntArray points({static_cast<py::ssize_t>(path.size()), py::ssize_t(2)});
-    std::int64_t* pp = points.mutable_data();
-    for (const Pt& p : path) {
-        *pp++ = p.x;
-        *pp++ = p.y;
-    }
-    return py::make_tuple(points, to_array(offsets, 1).reshape({static_cast<py::ssize_t>(offsets.size())}));
+    return py::make_tuple(to_array(points, 2), to_array(offsets, 1).reshape({static_cast<py::ssize_t>(offsets.size())}));
 }
 
 }  // namespace medialedit

@@ -287,6 +287,48 @@ IntArray as_array(const std::vector<std::int64_t>& v, py::ssize_t cols) {
 
 }  // namespace
 
+void loops_of(const std::int64_t* pp, const std::int64_t* po, std::int64_t K, const std::int64_t* white, LoopSet& set) {
+    Out out;
+    bool apart = true, split = false;
+    Ring ring;
+    std::vector<Box> lost;
+    for (std::int64_t k = 0; k < K; ++k) {
+        ring.clear();
+        lost.clear();
+        for (std::int64_t i = po[k]; i < po[k + 1]; ++i) ring.push_back({pp[2 * i], pp[2 * i + 1]});
+        const Ring c = clean(ring, lost);
+        const __int128 a = c.size() >= 3 ? area2(c) : 0;
+        const bool touches = c.size() >= 3 && repeats(c);
+        if (c.size() >= 3 && a != 0 && !touches) {
+            out.loop(c, k, a > 0 ? 1 : -1);
+        } else if (touches) {
+            ring_pieces(c, k, lost, out);
+        } else if (!c.empty()) {
+            lost.push_back(box_of(c.data(), c.size()));
+        }
+        for (const Box& b : lost) out.box(b, k);
+    }
+    for (std::size_t i = 1; i < out.path.size(); ++i) split = split || out.path[i] == out.path[i - 1];
+    apart = lattice_apart(out.pts, out.offsets);
+    set.owner.clear();
+    if (apart && !split) set.owner = hole_owners(out, white);
+    set.certified = apart && !split;
+    set.pts = std::move(out.pts);
+    set.offsets = std::move(out.offsets);
+    set.path = std::move(out.path);
+    set.sign = std::move(out.sign);
+    set.boxes = std::move(out.boxes);
+    set.box_path = std::move(out.box_path);
+}
+
+py::tuple loop_set_tuple(const LoopSet& set) {
+    return py::make_tuple(as_array(set.pts, 2), as_array(set.offsets, 1).reshape({py::ssize_t(set.offsets.size())}),
+                          as_array(set.path, 1).reshape({py::ssize_t(set.path.size())}),
+                          as_array(set.sign, 1).reshape({py::ssize_t(set.sign.size())}), as_array(set.boxes, 4),
+                          as_array(set.box_path, 1).reshape({py::ssize_t(set.box_path.size())}), set.certified,
+                          as_array(set.owner, 1).reshape({py::ssize_t(set.owner.size())}));
+}
+
 py::tuple corridor_loops(const IntArray& points, const IntArray& offsets, const IntArray& white) {
     if (points.ndim() != 2 || points.shape(1) != 2 || offsets.ndim() != 1 || offsets.shape(0) < 1) {
         throw std::invalid_argument("corridor_loops: (P, 2) points and (K + 1,) offsets");
@@ -294,7 +336,6 @@ py::tuple corridor_loops(const IntArray& points, const IntArray& offsets, const 
     if (white.ndim() != 2 || white.shape(1) != 2 || white.shape(0) != offsets.shape(0) - 1) {
         throw std::invalid_argument("corridor_loops: (K, 2) white points, one per path");
     }
-    const std::int64_t* pp = points.data();
     const std::int64_t* po = offsets.data();
     const std::int64_t K = offsets.shape(0) - 1;
     for (std::int64_t k = 0; k < K; ++k) {
@@ -302,115 +343,17 @@ py::tuple corridor_loops(const IntArray& points, const IntArray& offsets, const 
             throw std::invalid_argument("corridor_loops: offsets out of order or out of bounds");
         }
     }
-    Out out;
-    bool apart = true, split = false;
-    std::vector<std::int64_t> owner;
+    LoopSet set;
     {
         py::gil_scoped_release release;
-        Ring ring;
-        std::vector<Box> lost;
-        for (std::int64_t k = 0; k < K; ++k) {
-            ring.clear();
-            lost.clear();
-            for (std::int64_t i = po[k]; i < po[k + 1]; ++i) ring.push_back({pp[2 * i], pp[2 * i + 1]});
-            const Ring c = clean(ring, lost);
-            const __int128 a = c.size() >= 3 ? area2(c) : 0;
-            const bool touches = c.size() >= 3 && repeats(c);
-            if (c.size() >= 3 && a != 0 && !touches) {
-                out.loop(c, k, a > 0 ? 1 : -1);
-            } else if (touches) {
-                ring_pieces(c, k, lost, out);
-            } else if (!c.empty()) {
-                lost.push_back(box_of(c.data(), c.size()));
-            }
-            for (const Box& b : lost) out.box(b, k);
-        }
-        for (std::size_t i = 1; i < out.path.size(); ++i) split = split || out.path[i] == out.path[i - 1];
-        apart = lattice_apart(out.pts, out.offsets);
-        if (apart && !split) owner = hole_owners(out, white.data());
+        loops_of(points.data(), po, K, white.data(), set);
     }
-    return py::make_tuple(as_array(out.pts, 2), as_array(out.offsets, 1).reshape({py::ssize_t(out.offsets.size())}),
-                          as_array(out.path, 1).reshape({py::ssize_t(out.path.size())}),
-                          as_array(out.sign, 1).reshape({py::ssize_t(out.sign.size())}), as_array(out.boxes, 4),
-                          as_array(out.box_path, 1).reshape({py::ssize_t(out.box_path.size())}), apart && !split,
-                          as_array(owner, 1).reshape({py::ssize_t(owner.size())}));
+    return loop_set_tuple(set);
 }
 
-py::tuple polygon_rings(const IntArray& points, const IntArray& offsets, const IntArray& sign,
-                        const IntArray& owner) {
-    const std::int64_t n = sign.shape(0);
-    if (points.ndim() != 2 || points.shape(1) != 2 || offsets.ndim() != 1 || offsets.shape(0) != n + 1 ||
-        owner.shape(0) != n) {
-        throw std::invalid_argument("polygon_rings: (P, 2) points, (N + 1,) offsets, (N,) sign and owner");
-    }
-    const std::int64_t* pp = points.data();
-    const std::int64_t* po = offsets.data();
-    const std::int64_t* ps = sign.data();
-    const std::int64_t* pw = owner.data();
-    for (std::int64_t i = 0; i < n; ++i) {
-        if (po[i] < 0 || po[i] > po[i + 1] || po[i + 1] > points.shape(0)) {
-            throw std::invalid_argument("polygon_rings: offsets out of order or out of bounds");
-        }
-        if (ps[i] < 0 && (pw[i] < 0 || pw[i] >= n || ps[pw[i]] <= 0)) {
-            throw std::invalid_argument("polygon_rings: a hole's owner is not an outer loop");
-        }
-    }
-    // outer loops in order, each followed by its holes in loop order
-    std::vector<std::int64_t> start(n + 1, 0), count(n, 0), order;
-    for (std::int64_t i = 0; i < n; ++i) {
-        if (ps[i] < 0) ++count[pw[i]];
-    }
-    std::vector<std::int64_t> slot(n, 0);
-    std::int64_t next = 0;
-    for (std::int64_t i = 0; i < n; ++i) {
-        if (ps[i] > 0) {
-            slot[i] = next;
-            next += 1 + count[i];
-        }
-    }
-    order.assign(n, -1);
-    std::vector<std::int64_t> filled(n, 0);
-    for (std::int64_t i = 0; i < n; ++i) {
-        if (ps[i] > 0) {
-            order[slot[i]] = i;
-        } else {
-            const std::int64_t o = pw[i];
-            order[slot[o] + 1 + filled[o]++] = i;
-        }
-    }
-    std::int64_t total = 0;
-    for (std::int64_t i = 0; i < n; ++i) total += po[i + 1] - po[i];
-    py::array_t<double> xy({static_cast<py::ssize_t>(total), py::ssize_t(2)});
-    IntArray ring_of({static_cast<py::ssize_t>(total)});
-    IntArray ring_poly({static_cast<py::ssize_t>(n)});
-    double* px = xy.mutable_data();
-    std::int64_t* pr = ring_of.mutable_data();
-    std::int64_t* pq = ring_poly.mutable_data();
-    std::int64_t poly = -1;
-    for (std::int64_t r = 0; r < n; ++r) {
-        const std::int64_t i = order[r];
-        if (ps[i] > 0) ++poly;
-        pq[r] = poly;
-        for (std::int64_t v = po[i]; v < po[i + 1]; ++v) {
-            *px++ = static_cast<double>(pp[2 * v]);
-            *px++ = static_cast<double>(pp[2 * v + 1]);
-            *pr++ = r;
-        }
-    }
-    return py::make_tuple(xy, ring_of, ring_poly);
-}
-
-std::int64_t distinct(const IntArray& flat, const IntArray& starts, const IntArray& ends) {
-    if (flat.ndim() != 1 || starts.ndim() != 1 || ends.ndim() != 1 || starts.shape(0) != ends.shape(0)) {
-        throw std::invalid_argument("distinct: flat values and ranges starts[i]:ends[i]");
-    }
-    const std::int64_t* pf = flat.data();
-    const std::int64_t* ps = starts.data();
-    const std::int64_t* pe = ends.data();
-    const std::int64_t n = flat.shape(0), k = starts.shape(0);
+std::int64_t distinct_of(const std::int64_t* pf, const std::int64_t* ps, const std::int64_t* pe, std::int64_t k) {
     std::int64_t lo = 0, hi = -1;
     for (std::int64_t r = 0; r < k; ++r) {
-        if (ps[r] < 0 || ps[r] > pe[r] || pe[r] > n) throw std::invalid_argument("distinct: a range is out of bounds");
         for (std::int64_t i = ps[r]; i < pe[r]; ++i) {
             if (hi < lo) {
                 lo = hi = pf[i];
@@ -433,6 +376,19 @@ std::int64_t distinct(const IntArray& flat, const IntArray& starts, const IntArr
         }
     }
     return count;
+}
+
+std::int64_t distinct(const IntArray& flat, const IntArray& starts, const IntArray& ends) {
+    if (flat.ndim() != 1 || starts.ndim() != 1 || ends.ndim() != 1 || starts.shape(0) != ends.shape(0)) {
+        throw std::invalid_argument("distinct: flat values and ranges starts[i]:ends[i]");
+    }
+    const std::int64_t* ps = starts.data();
+    const std::int64_t* pe = ends.data();
+    const std::int64_t n = flat.shape(0), k = starts.shape(0);
+    for (std::int64_t r = 0; r < k; ++r) {
+        if (ps[r] < 0 || ps[r] > pe[r] || pe[r] > n) throw std::invalid_argument("distinct: a range is out of bounds");
+    }
+    return distinct_of(flat.data(), ps, pe, k);
 }
 
 }  // namespace medialedit

@@ -24,10 +24,14 @@ PYBIND11_MODULE(_core, m) {
           "corridor_loops(points, offsets, white) -> (loop points, loop offsets, loop path, loop sign, boxes, box "
           "path, certified, hole owners): the loops of area of every closed path, the boxes of what each lost, and "
           "when the loops share no lattice point, the outer loop of every hole.");
-    m.def("polygon_rings", &medialedit::polygon_rings, py::arg("points"), py::arg("offsets"), py::arg("sign"),
+    m.def("polygon_wkb", &medialedit::polygon_wkb, py::arg("points"), py::arg("offsets"), py::arg("sign"),
           py::arg("owner"),
-          "polygon_rings(points, offsets, sign, owner) -> (xy, ring of each point, polygon of each ring): the "
-          "certified loops as polygon rings, each outer loop followed by its holes.");
+          "polygon_wkb(points, offsets, sign, owner) -> bytes: the certified loops as one WKB Polygon or "
+          "MultiPolygon, each outer loop in order with the holes it owns.");
+    m.def("trace_mask", &medialedit::trace_mask, py::arg("mask"), py::arg("max_holes"),
+          "trace_mask(mask, max_holes) -> (bs, ws, table, loops or None, (wkb, dropped, filled, outers, holes) or "
+          "None): mask_corridors, then when at most max_holes corridors are holes closed_paths and corridor_loops, "
+          "and the figure when the loops alone make it.");
     m.def("distinct", &medialedit::distinct, py::arg("flat"), py::arg("starts"), py::arg("ends"),
           "distinct(flat, starts, ends) -> int: how many distinct values the ranges flat[starts[i]:ends[i]] hold.");
     m.def("skeleton_graph", &medialedit::skeleton_graph, py::arg("vertices"), py::arg("pieces"),

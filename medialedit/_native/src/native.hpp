@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace medialedit {
@@ -33,12 +34,34 @@ py::tuple closed_paths(const IntArray& bflat, const IntArray& wflat, std::int64_
 // every hole (white: one white point of each path, in image coordinates).
 py::tuple corridor_loops(const IntArray& points, const IntArray& offsets, const IntArray& white);
 
-// The certified loops as polygon rings: outer loops in order, each followed by its holes, as float64 points, the
-// ring of every point and the polygon of every ring (for shapely.linearrings and shapely.polygons).
-py::tuple polygon_rings(const IntArray& points, const IntArray& offsets, const IntArray& sign, const IntArray& owner);
+// The certified loops as one WKB geometry: a Polygon for one outer loop, else a MultiPolygon of the outer loops in
+// order, each with the holes it owns in loop order (rings closed, coordinates as float64).
+py::bytes polygon_wkb(const IntArray& points, const IntArray& offsets, const IntArray& sign, const IntArray& owner);
 
 // How many distinct values flat[starts[i]:ends[i]] hold over all ranges together.
 std::int64_t distinct(const IntArray& flat, const IntArray& starts, const IntArray& ends);
+
+// The boundary of a mask in one call: its corridors, their shortest closed paths and loops, and when the loops are
+// certified, nothing of area was lost and at most max_holes corridors are holes, the figure as WKB with its
+// counts (see medialedit/core/raster/boundary.py, trace_boundary).
+py::tuple trace_mask(const ByteArray& mask, std::int64_t max_holes);
+
+// The steps of trace_mask, for C++ callers: the same as mask_corridors, closed_paths, corridor_loops,
+// polygon_wkb and distinct, on plain arrays (no argument checks; the GIL may be released).
+void scan_mask(const std::uint8_t* m, std::int64_t h, std::int64_t w, std::vector<std::int64_t>& bs,
+               std::vector<std::int64_t>& ws, std::vector<std::int64_t>& table);
+void shortest_paths(const std::int64_t* pb, const std::int64_t* pw, std::int64_t n, std::int64_t wp,
+                    const std::int64_t* pt, std::int64_t K, std::vector<std::int64_t>& points,
+                    std::vector<std::int64_t>& offsets);
+struct LoopSet {
+    std::vector<std::int64_t> pts, offsets, path, sign, boxes, box_path, owner;
+    bool certified = false;
+};
+void loops_of(const std::int64_t* pp, const std::int64_t* po, std::int64_t K, const std::int64_t* white, LoopSet& set);
+py::tuple loop_set_tuple(const LoopSet& set);
+std::string wkb_of(const std::int64_t* pp, const std::int64_t* po, const std::int64_t* ps, const std::int64_t* pw,
+                   std::int64_t n);
+std::int64_t distinct_of(const std::int64_t* pf, const std::int64_t* ps, const std::int64_t* pe, std::int64_t k);
 
 // The chains of pieces a[q] -> b[q] (the walk of chains(), for C++ callers).
 struct ChainResult {

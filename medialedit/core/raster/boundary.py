@@ -34,9 +34,11 @@ corridor pinches), every hole lies inside its outer loop and touches nothing, an
 no interior is cut and no two polygons overlap (the tests compare with GEOS on random masks). Otherwise
 GEOS tests each polygon and a shapely overlay repairs what touches along a segment.
 
-Cost: numpy passes over the mask find the two-coloured horizontal edges (one per ring at least); the walk,
-the funnel and the loops then touch only the corridors (natively on the native core), so they grow with the
-boundary length, not the area.
+Cost: one pass over the mask finds the two-coloured horizontal edges (one per ring at least); the walk, the
+funnel and the loops then touch only the corridors, so they grow with the boundary length, not the area. On the
+native core all of it is one call (:func:`~medialedit.core.raster.traced.trace_mask`), which in the common case
+(certified loops, at most :data:`MAX_HOLES` holes, nothing of zero width lost beside a loop) also writes the
+figure as WKB for GEOS to read in one go; otherwise it hands its corridors and loops to the steps above.
 """
 
 from __future__ import annotations
@@ -52,7 +54,7 @@ from medialedit import _native
 from medialedit.core.errors import FigureError
 from medialedit.core.raster import lattice as _lattice
 from medialedit.core.raster.owners import Loop, owners_by_labels, owners_by_white_points
-from medialedit.core.raster.traced import TracedLoops, traced_loops
+from medialedit.core.raster.traced import QuickFigure, TracedLoops, trace_mask, traced_loops
 from medialedit.core.shape import Figure, clean_ring, polygonal_part
 
 #: The most holes a traced figure keeps; the smallest beyond these are filled (see the module docstring).
@@ -127,28 +129,47 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
     arr = np.asarray(mask)
     if arr.ndim != 2:
         raise FigureError(f"a figure mask must be two-dimensional, not of shape {arr.shape}")
-    wp = arr.shape[1] + 2
+    max_holes = max(0, int(max_holes))
     pixels = np.ascontiguousarray(arr.astype(bool, copy=False)).view(np.uint8)
-    bflat, wflat, table = _lattice.mask_corridor_table(pixels)
+    native = trace_mask(pixels, max_holes)
+    if isinstance(native, QuickFigure):  # the common case: the certified loops alone make the figure
+        return Boundary(
+            figure=native.figure, dropped_pixels=native.dropped, components=native.components, holes=native.holes,
+            filled_pixels=native.filled,
+        )
+    if native is None:
+        return _stepwise_boundary(pixels, *_lattice.mask_corridor_table(pixels), None, max_holes)
+    return _stepwise_boundary(pixels, *native, max_holes)
+
+
+def _stepwise_boundary(
+    pixels: np.ndarray, bflat: np.ndarray, wflat: np.ndarray, table: np.ndarray, traced: TracedLoops | None,
+    max_holes: int,
+) -> Boundary:
+    """:func:`trace_boundary` step by step, from the mask's corridors (and their loops, when traced): holes
+    filled beyond ``max_holes``, loops assembled into polygons, and the pixels lost counted exactly."""
+    wp = pixels.shape[1] + 2
     holes_filled = hole_pixels = 0
     padded = None  # the padded copy of the mask, made only when holes are filled or labels are needed
     if np.count_nonzero(table[:, 2] == 0) > max_holes:
         padded = _lattice.pad(pixels)
-        holes_filled, hole_pixels = _fill_smallest_holes(padded, max(0, int(max_holes)))
-        bflat, wflat, table = _lattice.corridor_table(padded)
-    traced, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, table)
+        holes_filled, hole_pixels = _fill_smallest_holes(padded, max_holes)
+        (bflat, wflat, table), traced = _lattice.corridor_table(padded), None
+    traced, partial, dropped_whole, filled_whole = _corridor_rings(bflat, wflat, wp, table, traced)
     if not (traced.sign > 0).any():
         raise FigureError(
             "the figure has no part of non-zero width (only isolated pixels or one-pixel lines); "
             "upsample the image to keep thin parts"
         )
     if traced.owner is not None:
-        parts = traced.polygons()
-        figure, repaired = (parts[0] if len(parts) == 1 else shapely.multipolygons(parts)), False
+        figure, repaired = traced.figure(), False
+        components, holes = int(np.count_nonzero(traced.sign > 0)), int(np.count_nonzero(traced.sign < 0))
     else:
-        shells, holes, split = _loops(traced, table, wflat)
-        figure, repaired = _assemble(shells, holes, _lattice.pad(pixels) if padded is None else padded, split=split)
+        shells, hole_loops, split = _loops(traced, table, wflat)
+        figure, repaired = _assemble(shells, hole_loops, _lattice.pad(pixels) if padded is None else padded,
+                                     split=split)
         parts = shapely.get_parts(figure)
+        components, holes = len(parts), int(shapely.get_num_interior_rings(parts).sum())
     if repaired:
         # An overlay joined or cut rings: count over every corridor point.
         dropped, filled = _count_exact(figure, bflat, wflat, [(0, len(bflat), None)], wp)
@@ -159,8 +180,8 @@ def trace_boundary(mask: np.ndarray, *, max_holes: int = MAX_HOLES) -> Boundary:
     return Boundary(
         figure=figure,
         dropped_pixels=dropped,
-        components=len(parts),
-        holes=int(shapely.get_num_interior_rings(parts).sum()),
+        components=components,
+        holes=holes,
         filled_pixels=filled + hole_pixels,
         holes_filled=holes_filled,
     )
@@ -183,17 +204,18 @@ def _fill_smallest_holes(padded: np.ndarray, keep: int) -> tuple[int, int]:
 
 
 
-def _corridor_rings(bflat: np.ndarray, wflat: np.ndarray, wp: int, table: np.ndarray) -> tuple[
-    TracedLoops, list[tuple[int, int, list]], tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]
-]:
-    """The shortest closed path of every corridor, as loops of area (:class:`TracedLoops`), and (portal ranges
-    of corridors that lost something and where, (starts, ends) of the portal ranges of outer corridors without
-    any area, the same of hole corridors without any area)."""
+def _corridor_rings(
+    bflat: np.ndarray, wflat: np.ndarray, wp: int, table: np.ndarray, traced: TracedLoops | None = None
+) -> tuple[TracedLoops, list[tuple[int, int, list]], tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """The shortest closed path of every corridor, as loops of area (:class:`TracedLoops`; ``traced`` when
+    given), and (portal ranges of corridors that lost something and where, (starts, ends) of the portal ranges
+    of outer corridors without any area, the same of hole corridors without any area)."""
     first, end, outer = table[:, 0], table[:, 1], table[:, 2] != 0
-    wy, wx = np.divmod(wflat[first], wp)
-    white = np.empty((len(table), 2), dtype=np.int64)
-    white[:, 0], white[:, 1] = wx - 1, wy - 1
-    traced = traced_loops(_lattice.closed_paths(bflat, wflat, wp, table), white)
+    if traced is None:
+        wy, wx = np.divmod(wflat[first], wp)
+        white = np.empty((len(table), 2), dtype=np.int64)
+        white[:, 0], white[:, 1] = wx - 1, wy - 1
+        traced = traced_loops(_lattice.closed_paths(bflat, wflat, wp, table), white)
     k = len(table)
     # Nothing of area: a zero-width component (all its pixels dropped) or a zero-width hole (all filled).
     empty = np.bincount(traced.path, minlength=k) == 0

@@ -84,25 +84,35 @@ class TracedLoops:
             out[k][2].append(tuple(box))
         return out
 
-    def polygons(self) -> np.ndarray:
-        """The polygons (outer loop, its holes) of certified loops.
+    def figure(self) -> shapely.Polygon | shapely.MultiPolygon:
+        """The figure of certified loops, built by GEOS from the native core's WKB in one call.
 
         Returns
         -------
-        numpy.ndarray of shapely.Polygon
-            One per outer loop, in loop order, each with its holes in loop order.
+        shapely.Polygon or shapely.MultiPolygon
+            A Polygon for one outer loop, else a MultiPolygon of the outer loops in loop order; each polygon has
+            its holes in loop order.
 
         Raises
         ------
         ValueError
-            When the loops are not certified (:attr:`owner` is None).
+            When the loops are not certified (:attr:`owner` is None) or none is an outer loop.
         """
         if self.owner is None or _native.core is None:  # only the native core certifies loops
             raise ValueError("only certified loops make polygons as they are")
-        xy, ring_of, ring_poly = _native.core.polygon_rings(self.points, self.offsets, self.sign, self.owner)
-        if len(ring_poly) == 1:  # one ring: no grouping to do
-            return np.array([shapely.polygons(xy)], dtype=object)
-        return shapely.polygons(shapely.linearrings(xy, indices=ring_of), indices=ring_poly)
+        return shapely.from_wkb(_native.core.polygon_wkb(self.points, self.offsets, self.sign, self.owner))
+
+    def polygons(self) -> np.ndarray:
+        """The polygons (outer loop, its holes) of certified loops: the parts of :meth:`figure`.
+
+        Returns
+        -------
+        numpy.ndarray of shapely.Polygon
+            One per outer loop, in loop order, each with its holes in loop order (none without an outer loop).
+        """
+        if self.owner is not None and not (self.sign > 0).any():
+            return np.empty(0, dtype=object)
+        return shapely.get_parts(self.figure())
 
 
 def traced_loops(paths: list[list[tuple[int, int]]] | FlatPaths, white: np.ndarray) -> TracedLoops:
@@ -128,10 +138,7 @@ def traced_loops(paths: list[list[tuple[int, int]]] | FlatPaths, white: np.ndarr
         :func:`corridor_loops` gives them).
     """
     if _native.core is not None and isinstance(paths, tuple):
-        pts, offsets, path, sign, boxes, box_path, certified, owner = _native.core.corridor_loops(*paths, white)
-        if not certified or (owner[sign < 0] < 0).any():
-            owner = None
-        return TracedLoops(pts, offsets, path, sign, boxes, box_path, owner)
+        return _native_loops(_native.core.corridor_loops(*paths, white))
     found = corridor_loops(paths)
     loops = [q for ls, _, _ in found for q in ls]
     sizes = [len(q) for q in loops]
@@ -144,3 +151,63 @@ def traced_loops(paths: list[list[tuple[int, int]]] | FlatPaths, white: np.ndarr
         box_path=np.repeat(np.arange(len(found)), [len(bs) for _, _, bs in found]).astype(np.int64),
         owner=None,
     )
+
+
+def _native_loops(found: tuple) -> TracedLoops:
+    """TracedLoops from the native core's corridor_loops answer (certified only when every hole has an owner)."""
+    pts, offsets, path, sign, boxes, box_path, certified, owner = found
+    if not certified or (owner[sign < 0] < 0).any():
+        owner = None
+    return TracedLoops(pts, offsets, path, sign, boxes, box_path, owner)
+
+
+@dataclass(frozen=True)
+class QuickFigure:
+    """The figure of a mask whose certified loops alone make it (see :func:`trace_mask`).
+
+    Parameters
+    ----------
+    figure : shapely.Polygon or shapely.MultiPolygon
+        The outer loops in loop order, each with the holes it owns.
+    dropped, filled : int
+        Black pixels of the corridors that gave no loop (dropped), white ones of hole corridors that gave none
+        (filled).
+    components, holes : int
+        How many outer loops and hole loops the figure has.
+    """
+
+    figure: shapely.Polygon | shapely.MultiPolygon
+    dropped: int
+    filled: int
+    components: int
+    holes: int
+
+
+def trace_mask(
+    mask: np.ndarray, max_holes: int
+) -> QuickFigure | tuple[np.ndarray, np.ndarray, np.ndarray, TracedLoops | None] | None:
+    """The corridors, loops and, when they alone make it, the figure of a mask, in one native call.
+
+    Parameters
+    ----------
+    mask : numpy.ndarray
+        (H, W) uint8 mask, 1 = black, C-contiguous.
+    max_holes : int
+        The loops are traced only when at most this many corridors are holes (else the holes are filled first).
+
+    Returns
+    -------
+    QuickFigure, tuple or None
+        None on the pure path. A :class:`QuickFigure` when the loops are certified, every hole has an owner,
+        some loop is an outer one, and no path that kept a loop lost pixels of zero width (those need exact
+        counts against the figure). Otherwise ``(bs, ws, table, loops)``: the corridors as
+        :func:`~medialedit.core.raster.lattice.mask_corridor_table` gives them and their :class:`TracedLoops`,
+        or None for ``loops`` when more than ``max_holes`` corridors are holes.
+    """
+    if _native.core is None:
+        return None
+    bs, ws, table, found, quick = _native.core.trace_mask(mask, int(max_holes))
+    if quick is not None:
+        wkb, dropped, filled, outers, holes = quick
+        return QuickFigure(shapely.from_wkb(wkb), dropped, filled, outers, holes)
+    return bs, ws, table, None if found is None else _native_loops(found)

@@ -210,7 +210,7 @@ def test_distinct_counts_as_numpy_unique(native, values, ranges):
 
 
 @given(MASKS)
-def test_polygon_rings_group_each_outer_loop_with_its_holes(native, spec):
+def test_polygon_wkb_groups_each_outer_loop_with_its_holes(native, spec):
     """The native ordering of certified loops into polygons against one built loop by loop with shapely: every
     outer loop in order, with the holes it owns in loop order."""
     mask = _mask(*spec)
@@ -228,7 +228,10 @@ def test_polygon_rings_group_each_outer_loop_with_its_holes(native, spec):
     assert [shapely.to_wkb(p) for p in traced.polygons()] == [shapely.to_wkb(p) for p in expected]
 
 
-def test_polygon_rings_refuse_a_hole_without_an_outer_loop(native):
+def test_polygon_wkb_refuses_a_hole_without_an_outer_loop(native):
     pts, offsets = _flat(SQUARE, [(1, 1), (1, 2), (2, 2), (2, 1)])
-    with pytest.raises(ValueError):
-        native.polygon_rings(pts, offsets, np.array([1, -1]), np.array([-1, 1]))
+    with pytest.raises(ValueError, match="owner"):
+        native.polygon_wkb(pts, offsets, np.array([1, -1]), np.array([-1, 1]))
+    with pytest.raises(ValueError, match="no outer loop"):
+        none = np.zeros(0, dtype=np.int64)
+        native.polygon_wkb(np.zeros((0, 2), dtype=np.int64), np.zeros(1, dtype=np.int64), none, none)

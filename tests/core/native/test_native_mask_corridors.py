@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from medialedit import _native
-from medialedit.core.raster import lattice, trace_boundary
+from medialedit.core.raster import boundary, lattice, trace_boundary
 from tests.core.native._images import IMAGE_PARAMS, image_id, image_mask
 
 
@@ -57,6 +57,7 @@ def test_full_and_empty_masks_and_views(native):
 def test_trace_boundary_is_the_same_without_the_padded_copy(native, name, monkeypatch):
     mask = image_mask(name)
     _same(native.mask_corridors(np.ascontiguousarray(mask).view(np.uint8)), native.corridors(lattice.pad(mask)))
+    monkeypatch.setattr(boundary, "trace_mask", lambda m, k: None)  # the steps, not the fused call
     direct = trace_boundary(mask)
     monkeypatch.setattr(lattice, "mask_corridor_table", lambda m: lattice.corridor_table(lattice.pad(m)))
     padded = trace_boundary(mask)
