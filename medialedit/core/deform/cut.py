@@ -46,8 +46,11 @@ from medialedit.core.shape import (
     wrap_angle,
 )
 
-#: Chord error of the joint disk laid back onto the figure, px.
-DISK_CHORD_ERROR = 0.05
+#: Chord error of the joint disk laid back onto the figure, px: a fifth of a pixel's half-width. A finer disk
+#: (0.05 px) doubles its vertices, and arcs laid over arcs in a long session then pile up nearly co-circular
+#: vertices, on which Boost's Voronoi predicates fall back to exact arithmetic: over 1000 random bends of the
+#: hand the time per bend grew 1.5x at 0.05 px and 1.0-1.25x at 0.1 px (tests/test_soak_long.py).
+DISK_CHORD_ERROR = 0.1
 
 
 
@@ -206,7 +209,7 @@ def cut_fragment(skeleton: Skeleton, joint: Joint) -> Cut:
 def rotate_fragment(skeleton: Skeleton, joint: Joint, angle_deg: float) -> Figure:
     """One full rotation: the figure with the joint's fragment turned by ``angle_deg``, normalized.
 
-    ``union(rest, rotate(M_s), disk(O, r))`` with a disk of chord error <= 0.05 px, made valid, slivers
+    ``union(rest, rotate(M_s), disk(O, r))`` with a disk of chord error <= 0.1 px, made valid, slivers
     under 1e-3 px^2 removed; not thinned (:meth:`Cut.result` with ``thin=False``).
 
     Parameters

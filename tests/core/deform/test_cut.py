@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 from shapely.geometry import Point, Polygon, box
 
 from medialedit.core.deform import (
+    DISK_CHORD_ERROR,
     Cut,
     Joint,
     choose_side,
@@ -43,10 +44,10 @@ def test_cut_pieces_tile_the_figure(tee):
     assert cut.moving.union(cut.rest).symmetric_difference(figure).area < 1e-6
     assert cut.moving.symmetric_difference(box(140, 50, 180, 70)).area < 1e-6
     assert cut.radius == pytest.approx(10.0)
-    # the disk polygon lies inside the true circle and is within 0.05 px of it
+    # the disk polygon lies inside the true circle and is within its chord error of it
     far = np.asarray(cut.disk.exterior.coords)
     assert np.all(np.hypot(far[:, 0] - 140, far[:, 1] - 60) <= 10.0 + 1e-9)
-    assert Point(140, 60).buffer(10.0 - 0.05, quad_segs=64).within(cut.disk)
+    assert Point(140, 60).buffer(10.0 - DISK_CHORD_ERROR, quad_segs=64).within(cut.disk)
 
 
 def test_split_with_tangent_points_at_polygon_vertices():
@@ -339,10 +340,12 @@ def test_a_cut_without_its_cached_base_gives_the_same_figures(tee):
     assert cut.figure_at(0.0).geom_type in ("Polygon", "MultiPolygon")
     # without tangent points the result is the normalized preview; with them the corners sit on the circle,
     # filling the chord notches beside C1 and C2 on the uncovered side
-    plain = dataclasses.replace(cut, tangents=None).result(30.0)
+    # (unthinned: thinning may then take vertices of the filled corners again, within THIN_TOLERANCE)
+    plain = dataclasses.replace(cut, tangents=None).result(30.0, thin=False)
     assert plain.symmetric_difference(cut.figure_at(30.0)).area < 1e-6
-    assert cut.result(30.0).area - plain.area > 1e-3
-    assert cut.result(30.0).difference(plain).area == pytest.approx(cut.result(30.0).area - plain.area, abs=1e-9)
+    cornered = cut.result(30.0, thin=False)
+    assert cornered.area - plain.area > 1e-3
+    assert cornered.difference(plain).area == pytest.approx(cornered.area - plain.area, abs=1e-9)
 
 
 def test_the_cut_reports_its_joint_circle_and_direction(tee):
@@ -353,7 +356,7 @@ def test_the_cut_reports_its_joint_circle_and_direction(tee):
     assert cut.joint is joint and cut.centre == (140.0, 60.0) and cut.radius == pytest.approx(10.0)
     assert cut.direction == pytest.approx((1.0, 0.0), abs=1e-12)
     assert sorted(map(tuple, cut.tangents.tolist())) == [(140.0, 50.0), (140.0, 70.0)]
-    assert math.pi * (10 - 0.05) ** 2 < cut.disk.area < math.pi * 100  # inscribed, chord error 0.05
+    assert math.pi * (10 - DISK_CHORD_ERROR) ** 2 < cut.disk.area < math.pi * 100  # inscribed, within the chord error
     assert cut.rest.union(cut.disk).covers(Point(140, 60).buffer(9.9))
     assert cut.result(0.0).symmetric_difference(cut.rest.union(cut.moving)).area < 0.5
     with pytest.raises(DeformationError, match="angle"):

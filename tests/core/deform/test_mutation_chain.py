@@ -18,7 +18,7 @@ import pytest
 import shapely
 from shapely.geometry import Point, box
 
-from medialedit.core.deform import ChainCut, Joint, cut_chain, resolve_joint
+from medialedit.core.deform import DISK_CHORD_ERROR, ChainCut, Joint, cut_chain, resolve_joint
 from medialedit.core.deform.chain import _clean
 from medialedit.core.deform.joint import corner_message, loop_message
 from medialedit.core.errors import DeformationError
@@ -104,7 +104,7 @@ def test_the_pieces_and_their_directions(vertical):
     assert np.allclose(chain.radii, HALF)
     assert np.allclose(chain.directions, [[0.0, 1.0]] * 3)  # down the bar, into the part beyond each joint
     for disk, y in zip(chain.disks, ROWS, strict=True):
-        assert math.isclose(disk.area, math.pi * HALF**2, rel_tol=5e-3)
+        assert math.isclose(disk.area, math.pi * HALF**2, rel_tol=2 * DISK_CHORD_ERROR / HALF)
         assert disk.centroid.distance(Point(120.0, y)) < 1e-6
     assert_same(chain.rest, box(X0, TOP, X1, ROWS[0]), tol=1e-6)
     assert_same(chain.moving, box(X0, ROWS[0], X1, BOTTOM), tol=1e-6)
@@ -130,7 +130,7 @@ def test_singles_from_the_far_end_are_the_same_motion(vertical):
         assert cut.centre == (120.0, ROWS[i]) and cut.radius == HALF
         assert np.allclose(cut.direction, (0.0, 1.0))
         assert cut.disk.centroid.distance(Point(120.0, ROWS[i])) < 1e-6
-        assert math.isclose(cut.disk.area, math.pi * HALF**2, rel_tol=5e-3)
+        assert math.isclose(cut.disk.area, math.pi * HALF**2, rel_tol=2 * DISK_CHORD_ERROR / HALF)
         assert_same(cut.rest, box(X0, TOP, X1, ROWS[i]), tol=1e-6)
         assert_same(shapely.union_all([cut.rest, cut.disk, cut.moving]), oracle(done))
         assert_same(cut.figure_at(a), oracle(turned))

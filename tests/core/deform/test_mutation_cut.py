@@ -21,7 +21,7 @@ from medialedit.core.shape import figure_from_points
 BAR = [(20, 100), (420, 100), (420, 140), (20, 140)]
 
 
-@pytest.mark.parametrize("angle", [17.0, 37.0, 90.0])  # angles at which the overlay leaves vertices to thin
+@pytest.mark.parametrize("angle", [12.0, 35.0, 91.0])  # angles at which the overlay leaves vertices to thin
 def test_the_result_is_thinned_by_default_and_a_full_rotation_is_not(angle):
     sk = build_skeleton(figure_from_points(BAR))
     joint = resolve_joint(sk, 200, 120, 400, 120)
@@ -34,7 +34,7 @@ def test_the_result_is_thinned_by_default_and_a_full_rotation_is_not(angle):
     assert shapely.equals_exact(cut.result(angle, thin=True), thin, tolerance=0.0)
 
 
-@pytest.mark.parametrize("angle", [17.0, 37.0, 90.0])
+@pytest.mark.parametrize("angle", [12.0, 35.0, 91.0])
 def test_a_cut_without_tangent_points_is_thinned_by_default_too(angle):
     """A cut made by hand without C1, C2 (the disk laid back without its corners) follows the same ``thin``."""
     sk = build_skeleton(figure_from_points(BAR))
