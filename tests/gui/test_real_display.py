@@ -300,7 +300,7 @@ def test_a_missing_file_shows_its_error_in_a_box(display, tmp_path):
     process = subprocess.Popen([sys.executable, "-c", code, str(missing)], env=display.env,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 30
+        deadline = time.monotonic() + 60  # a loaded 2-core machine starts Qt slowly
         found = ""
         while not found and time.monotonic() < deadline:
             found = display.xdo("search", "--onlyvisible", "--name", "medialedit")

@@ -42,6 +42,21 @@ def test_mask_corridors_equal_the_padded_ones(native, seed, h, w, density):
     _same(got, pure)
 
 
+@given(st.integers(0, 2**32 - 1), st.integers(1, 12), st.integers(33, 200), st.integers(1, 40))
+@settings(deadline=None)
+def test_wide_rows_with_long_runs_equal_the_padded_ones(native, seed, h, w, run):
+    """Rows wide enough for the 32-pixel comparisons of the row scan, with runs of every length: a change at
+    every offset within and across the blocks is found (against the padded copy's pixel-by-pixel scan)."""
+    rng = np.random.default_rng(seed)
+    mask = np.zeros((h, w), dtype=np.uint8)
+    for row in mask:  # alternating runs of random lengths up to `run`, starting with either value
+        lengths = rng.integers(1, run + 1, size=w)
+        values = (np.arange(w) + rng.integers(2)) % 2
+        row[:] = np.repeat(values, lengths)[:w]
+    mask[rng.random(h) < 0.2] = 0  # and some empty rows
+    _same(native.mask_corridors(mask), native.corridors(lattice.pad(mask)))
+
+
 def test_full_and_empty_masks_and_views(native):
     for mask in (np.ones((5, 7), np.uint8), np.zeros((4, 4), np.uint8), np.ones((1, 1), np.uint8),
                  np.ones((1, 9), np.uint8), np.ones((9, 1), np.uint8)):
