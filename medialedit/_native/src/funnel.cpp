@@ -181,7 +181,7 @@ py::tuple corridors(const ByteArray& padded) {
                     s += 8;
                 }
                 if (s >= stop) break;
-                if (pix[s] == pix[s + 1] || seen.get(s)) continue;
+                if ((pix[s] != 0) == (pix[s + 1] != 0) || seen.get(s)) continue;  // any non-zero byte is black
                 const bool outer = pix[s + 1] != 0;
                 const std::int64_t b = outer ? s + 1 : s, w = outer ? s : s + 1;
                 const auto first = static_cast<std::int64_t>(bs.size());
@@ -194,8 +194,9 @@ py::tuple corridors(const ByteArray& padded) {
                           to_array(ws, 1).reshape({static_cast<py::ssize_t>(ws.size())}), to_array(table, 4));
 }
 
-// The first column c' >= c (c >= 1) of a mask row where the pixel differs from the one on its left, or w when
-// there is none: most of an image does not change, so this runs sixteen pixels per comparison where it can.
+// The first column c' >= c (c >= 1) of a mask row whose byte differs from the one on its left, or w when there
+// is none: most of an image does not change, so this runs sixteen pixels per comparison where it can. (Two
+// different non-zero bytes are both black: the caller tests the colours.)
 static std::int64_t next_change(const std::uint8_t* row, std::int64_t c, std::int64_t w) {
 #if defined(__SSE2__)
     while (c + 32 <= w) {
@@ -240,7 +241,9 @@ void scan_mask(const std::uint8_t* m, std::int64_t h, std::int64_t w, std::vecto
             table.insert(table.end(), {first, static_cast<std::int64_t>(bs.size()), outer ? 1 : 0, b});
         };
         if (row[0]) portal(0, true);
-        for (std::int64_t c = next_change(row, 1, w); c < w; c = next_change(row, c + 1, w)) portal(c, row[c] != 0);
+        for (std::int64_t c = next_change(row, 1, w); c < w; c = next_change(row, c + 1, w)) {
+            if ((row[c - 1] != 0) != (row[c] != 0)) portal(c, row[c] != 0);  // any non-zero byte is black
+        }
         if (row[w - 1]) portal(w, false);
     }
 }

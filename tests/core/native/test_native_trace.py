@@ -132,3 +132,24 @@ def test_the_pure_path_has_no_fused_call(native):
         assert boundary.trace_mask(np.ones((3, 3), np.uint8), 10) is None
     finally:
         _native.core = native
+
+
+@given(MASKS, st.lists(st.integers(1, 255), min_size=1, max_size=4))
+@settings(deadline=None)
+def test_any_non_zero_byte_is_black(native, spec, inks):
+    """A mask of other bytes than 0 and 1 (as a caller of the native functions may pass) gives the corridors and
+    the figure of its non-zero pixels: two different non-zero bytes side by side are not an edge."""
+    mask = _mask(*spec)
+    rng = np.random.default_rng(spec[0])
+    inked = np.where(mask != 0, rng.choice(np.array(inks, dtype=np.uint8), size=mask.shape), 0).astype(np.uint8)
+    _equal(native.mask_corridors(inked), native.mask_corridors(mask))
+    _equal(native.corridors(np.pad(inked, 1)), native.corridors(np.pad(mask, 1)))
+    _equal(native.trace_mask(inked, 1000), native.trace_mask(mask, 1000))
+
+
+def test_any_non_zero_byte_is_black_on_wide_rows(native):
+    """The same on scikit-image's horse (rows wide enough for the row scan's 32-pixel comparisons)."""
+    mask = np.ascontiguousarray(image_mask("horse")).view(np.uint8)
+    inked = np.where(mask != 0, np.random.default_rng(7).integers(1, 256, size=mask.shape), 0).astype(np.uint8)
+    _equal(native.mask_corridors(inked), native.mask_corridors(mask))
+    _equal(native.trace_mask(inked, 1000), native.trace_mask(mask, 1000))
