@@ -165,6 +165,13 @@ py::tuple corridors(const ByteArray& padded) {
     if (padded.ndim() != 2 || padded.shape(1) < 2) throw std::invalid_argument("corridors: a padded 2-D mask");
     const std::int64_t hp = padded.shape(0), wp = padded.shape(1);
     const std::uint8_t* pix = padded.data();
+    // the walk reads the padded pixels without bounds checks: the border must be background
+    for (std::int64_t c = 0; c < wp; ++c) {
+        if (pix[c] || pix[(hp - 1) * wp + c]) throw std::invalid_argument("corridors: the padding must be 0");
+    }
+    for (std::int64_t r = 0; r < hp; ++r) {
+        if (pix[r * wp] || pix[r * wp + wp - 1]) throw std::invalid_argument("corridors: the padding must be 0");
+    }
     Bits seen(static_cast<std::size_t>(hp * wp));
     std::vector<std::int64_t> bs, ws, table;
     {

@@ -57,6 +57,15 @@ def test_wide_rows_with_long_runs_equal_the_padded_ones(native, seed, h, w, run)
     _same(native.mask_corridors(mask), native.corridors(lattice.pad(mask)))
 
 
+def test_corridors_refuse_a_mask_without_its_padding(native):
+    """The padded variant reads its pixels without bounds checks: a non-zero border is refused, not walked."""
+    for border in ((0, slice(None)), (-1, slice(None)), (slice(None), 0), (slice(None), -1)):
+        padded = lattice.pad(np.ones((3, 4), np.uint8))
+        padded[border] = 1
+        with pytest.raises(ValueError, match="padding"):
+            native.corridors(padded)
+
+
 def test_full_and_empty_masks_and_views(native):
     for mask in (np.ones((5, 7), np.uint8), np.zeros((4, 4), np.uint8), np.ones((1, 1), np.uint8),
                  np.ones((1, 9), np.uint8), np.ones((9, 1), np.uint8)):
