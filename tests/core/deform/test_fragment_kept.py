@@ -13,10 +13,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from medialedit.core.deform.fragment import fragment_distance, fragment_segments
-from medialedit.core.errors import FigureError
 from medialedit.core.medial import build_skeleton
 from medialedit.core.raster import trace_boundary
 from medialedit.core.shape import point_segment_distance
+from tests.core._skeletons import probe_points, random_skeleton
 
 
 def _want(sk, point, side, target) -> float:
@@ -28,13 +28,8 @@ def _want(sk, point, side, target) -> float:
 @given(st.integers(0, 2**32 - 1), st.integers(8, 28), st.integers(8, 28))
 def test_the_kept_distances_are_the_distance_to_the_fragments_chords(seed, h, w):
     rng = np.random.default_rng(seed)
-    mask = rng.random((h, w)) < 0.7
-    try:
-        sk = build_skeleton(trace_boundary(mask).figure)
-    except FigureError:
-        assume(False)
-    points = [sk.node_point(k) for k in range(sk.n_nodes)]
-    points += [sk.nearest_point(*sk.edge_points(e)[1, :2]) for e in range(sk.n_edges) if len(sk.edge_points(e)) > 2]
+    sk = random_skeleton(rng, h, w, 0.7)
+    points = probe_points(sk)
     jobs = [(p, s) for p in points for s in sk.sides(p)]
     assume(jobs)
     targets = [rng.uniform(-3, max(h, w) + 3, 2) for _ in range(3)] + [sk.points[0, :2].copy()]

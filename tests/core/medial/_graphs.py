@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from hypothesis import strategies as st
 
+from medialedit.core.medial import SkeletonPoint
 from medialedit.core.medial.graph import incidence
 
 
@@ -54,3 +55,15 @@ def graphs(max_nodes: int) -> st.SearchStrategy[Graph]:
         return Graph(np.array(pairs, dtype=np.int64).reshape(-1, 2), n)
 
     return draw_graph()
+
+
+def node_point(k: int) -> SkeletonPoint:
+    """A joint at node k (a walk reads only its node)."""
+    return SkeletonPoint(x=float(k), y=0.0, r=1.0, node=k, edge=None, piece=None, distance=0.0,
+                         tangents=np.zeros((0, 2)), sites=())
+
+
+def point_inside(e: int) -> SkeletonPoint:
+    """A joint inside edge e (a walk reads only its edge)."""
+    return SkeletonPoint(x=0.5, y=0.25, r=1.0, node=None, edge=e, piece=e, distance=0.0,
+                         tangents=np.zeros((2, 2)), sites=(0, 0))

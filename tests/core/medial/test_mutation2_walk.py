@@ -14,7 +14,7 @@ import pytest
 import shapely
 from scipy.sparse.csgraph import breadth_first_order
 
-from medialedit.core.medial import Side, Skeleton, SkeletonPoint, walk
+from medialedit.core.medial import Side, Skeleton, walk
 from medialedit.core.medial.walk import (
     _CACHED_NODES,
     WALK_DEPTH_FIRST,
@@ -25,7 +25,7 @@ from medialedit.core.medial.walk import (
     reached_nodes,
     walk_fragment,
 )
-from tests.core.medial._graphs import Graph, oracle
+from tests.core.medial._graphs import Graph, node_point, oracle, point_inside
 
 
 def _random_graph(seed: int, n: int) -> Graph:
@@ -128,24 +128,14 @@ def _skeleton(g: Graph) -> Skeleton:
     )
 
 
-def _node(k: int) -> SkeletonPoint:
-    return SkeletonPoint(x=float(k), y=0.0, r=1.0, node=k, edge=None, piece=None, distance=0.0,
-                         tangents=np.zeros((0, 2)), sites=())
-
-
-def _inside(e: int) -> SkeletonPoint:
-    return SkeletonPoint(x=0.5, y=0.25, r=1.0, node=None, edge=e, piece=e, distance=0.0,
-                         tangents=np.zeros((2, 2)), sites=(0, 0))
-
-
 def _joints(g: Graph):
     """(point, side, blocked, far) for both ends of every edge and both directions inside it (loops too)."""
     for e, (u, v) in enumerate(g.edge_nodes.tolist()):
         for forward in (True, False):
             near, far = (u, v) if forward else (v, u)
             side = Side(e, far, (0, 0), np.zeros((2, 2)), forward)
-            yield _node(near), side, near, far
-            yield _inside(e), side, near, far
+            yield node_point(near), side, near, far
+            yield point_inside(e), side, near, far
 
 
 def _want_edges(g: Graph, e: int, far: int, blocked: int, partial: bool) -> np.ndarray:
@@ -194,20 +184,20 @@ def test_a_loop_edge_walk_inside_the_loop_has_no_whole_edge():
     sk = _skeleton(Graph(np.array([[0, 1], [1, 1]]), 2))
     for forward in (True, False):
         side = Side(1, 1, (0, 0), np.zeros((2, 2)), forward)
-        walk = walk_fragment(sk, _inside(1), side)
+        walk = walk_fragment(sk, point_inside(1), side)
         assert walk.edges.dtype == np.int64 and walk.edges.tolist() == [] and walk.returned
         assert walk.nodes.tolist() == [1] and walk.partial_edge == 1
-        assert fragment_minimum(sk, _inside(1), side, np.array([5.0, 7.0])) == np.inf
-        at_node = walk_fragment(sk, _node(1), side)
+        assert fragment_minimum(sk, point_inside(1), side, np.array([5.0, 7.0])) == np.inf
+        at_node = walk_fragment(sk, node_point(1), side)
         assert at_node.edges.tolist() == [1] and at_node.partial_edge is None
-        assert fragment_minimum(sk, _node(1), side, np.array([5.0, 7.0])) == np.inf
+        assert fragment_minimum(sk, node_point(1), side, np.array([5.0, 7.0])) == np.inf
 
 
 def test_fragment_minimum_refuses_a_side_of_another_edge_with_the_walks_message():
     sk = _skeleton(Graph(np.array([[0, 1], [1, 2]]), 3))
     side = Side(1, 2, (0, 0), np.zeros((2, 2)), True)
     with pytest.raises(ValueError, match="^the side does not belong to the point's edge$"):
-        fragment_minimum(sk, _inside(0), side, np.zeros(2))
+        fragment_minimum(sk, point_inside(0), side, np.zeros(2))
 
 
 def _breadth_first(graph, start, directed=True, return_predecessors=True):

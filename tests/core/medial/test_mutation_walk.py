@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 from medialedit.core.medial import Side, Skeleton, SkeletonPoint
 from medialedit.core.medial.walk import WALK_DEPTH_FIRST, reached_nodes, walk_fragment
+from tests.core.medial._graphs import node_point, point_inside
 
 
 def _graph(n: int, edges: list[tuple[int, int]]) -> Skeleton:
@@ -53,16 +54,6 @@ def _oracle(edges: list[tuple[int, int]], n: int, e: int, far: int, blocked: int
     return sorted(seen), back
 
 
-def _node(k: int) -> SkeletonPoint:
-    return SkeletonPoint(x=float(k), y=0.0, r=1.0, node=k, edge=None, piece=None, distance=0.0,
-                         tangents=np.zeros((0, 2)), sites=())
-
-
-def _inside(e: int) -> SkeletonPoint:
-    return SkeletonPoint(x=0.5, y=0.25, r=1.0, node=None, edge=e, piece=e, distance=0.0,
-                         tangents=np.zeros((2, 2)), sites=(0, 0))
-
-
 def _side(e: int, towards: int, forward: bool) -> Side:
     return Side(e, towards, (0, 0), np.zeros((2, 2)), forward)
 
@@ -90,7 +81,7 @@ def test_walks_from_nodes_are_the_breadth_first_walks(graph, data):
         u, v = edges[e]
         forward = data.draw(st.booleans())
         joint, far = (u, v) if forward else (v, u)
-        walk = walk_fragment(sk, _node(joint), _side(e, far, forward))
+        walk = walk_fragment(sk, node_point(joint), _side(e, far, forward))
         assert walk.partial_edge is None
         if u == v:
             assert walk.returned and walk.edges.tolist() == [e] and walk.nodes.tolist() == [u]
@@ -113,7 +104,7 @@ def test_walks_from_inside_an_edge_are_the_breadth_first_walks(graph, data):
     u, v = edges[e]
     for forward in (True, False):
         far, blocked = (v, u) if forward else (u, v)
-        walk = walk_fragment(sk, _inside(e), _side(e, far, forward))
+        walk = walk_fragment(sk, point_inside(e), _side(e, far, forward))
         assert walk.partial_edge == e
         if u == v:
             assert walk.returned and walk.edges.tolist() == [] and walk.nodes.tolist() == [u]
@@ -141,7 +132,7 @@ def test_a_big_fragment_switches_to_components_with_the_same_answer():
 def test_a_side_along_another_edge_is_refused():
     sk = _graph(3, [(0, 1), (1, 2)])
     with pytest.raises(ValueError, match="^the side does not belong to the point's edge$"):
-        walk_fragment(sk, _inside(0), _side(1, 2, True))
+        walk_fragment(sk, point_inside(0), _side(1, 2, True))
 
 
 def test_walks_are_cached_per_point_and_side_and_stay_right_past_the_cache_size():
@@ -150,19 +141,19 @@ def test_walks_are_cached_per_point_and_side_and_stay_right_past_the_cache_size(
     edges = [(k, k + 1) for k in range(n - 1)] + [(0, 0)]
     loop = n - 1
     sk = _graph(n, edges)
-    first = walk_fragment(sk, _node(5), _side(5, 6, True))
-    assert walk_fragment(sk, _node(5), _side(5, 6, True)) is first
+    first = walk_fragment(sk, node_point(5), _side(5, 6, True))
+    assert walk_fragment(sk, node_point(5), _side(5, 6, True)) is first
     # the two directions of the loop edge, at its node and inside it, are four different walks
-    at_node = [walk_fragment(sk, _node(0), _side(loop, 0, f)) for f in (True, False)]
-    inside = [walk_fragment(sk, _inside(loop), _side(loop, 0, f)) for f in (True, False)]
+    at_node = [walk_fragment(sk, node_point(0), _side(loop, 0, f)) for f in (True, False)]
+    inside = [walk_fragment(sk, point_inside(loop), _side(loop, 0, f)) for f in (True, False)]
     assert all(w.returned for w in at_node + inside)
     assert [w.partial_edge for w in at_node + inside] == [None, None, loop, loop]
     for _ in range(2):  # many more walks than the caches hold (walks and component labels)
         for k in range(1, n - 1):
-            ahead = walk_fragment(sk, _node(k), _side(k, k + 1, True))
+            ahead = walk_fragment(sk, node_point(k), _side(k, k + 1, True))
             assert ahead.nodes.tolist() == list(range(k + 1, n)) and not ahead.returned
             assert ahead.edges.tolist() == list(range(k, n - 1))
-            behind = walk_fragment(sk, _node(k), _side(k - 1, k - 1, False))
+            behind = walk_fragment(sk, node_point(k), _side(k - 1, k - 1, False))
             assert behind.nodes.tolist() == list(range(k)) and not behind.returned
             assert behind.edges.tolist() == [*range(k), loop]
             mid = SkeletonPoint(x=k + 0.5, y=0.0, r=1.0, node=None, edge=k, piece=k, distance=0.0,

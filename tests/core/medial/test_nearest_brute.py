@@ -18,11 +18,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from medialedit.core.edit import EditDocument
-from medialedit.core.errors import FigureError
 from medialedit.core.medial import build_skeleton
 from medialedit.core.medial import nearest as nearest_module
 from medialedit.core.medial.nearest import BRUTE_QUERIES, TREE_SPACING, _near_chords
-from medialedit.core.raster import trace_boundary
+from tests.core._skeletons import random_skeleton
 
 HAND = Path(__file__).resolve().parents[3] / "examples" / "hand.png"
 
@@ -75,11 +74,7 @@ def test_the_brute_force_finds_the_trees_chords_on_the_hand(hand):
 @given(st.integers(0, 2**32 - 1), st.integers(8, 30), st.integers(8, 30))
 def test_the_brute_force_finds_the_trees_chords(seed, h, w):
     rng = np.random.default_rng(seed)
-    mask = rng.random((h, w)) < 0.65
-    try:
-        sk = build_skeleton(trace_boundary(mask).figure)
-    except FigureError:
-        assume(False)
+    sk = random_skeleton(rng, h, w, 0.65)
     assume(len(sk.points) > 1)
     for q in _queries(sk, rng, 12):
         assert np.array_equal(_brute(sk, q), _tree_rule(sk, q)), q.tolist()

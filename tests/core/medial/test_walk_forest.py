@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from medialedit.core.errors import FigureError
 from medialedit.core.medial import build_skeleton
 from medialedit.core.medial.walk import _forest, fragment_minimum, reached_nodes
 from medialedit.core.raster import trace_boundary
+from tests.core._skeletons import probe_points, random_skeleton
 from tests.core.medial._graphs import Graph, graphs, oracle
 
 
@@ -48,15 +48,9 @@ def test_a_parallel_edge_comes_back_and_a_bridge_does_not():
 @given(st.integers(0, 2**32 - 1), st.integers(6, 24), st.integers(6, 24))
 def test_fragment_minimum_is_the_minimum_over_the_walk(seed, h, w):
     rng = np.random.default_rng(seed)
-    mask = rng.random((h, w)) < 0.6
-    try:
-        sk = build_skeleton(trace_boundary(mask).figure)
-    except FigureError:
-        assume(False)
+    sk = random_skeleton(rng, h, w, 0.6)
     values = rng.random(sk.n_edges)
-    points = [sk.node_point(k) for k in range(sk.n_nodes)]
-    points += [sk.nearest_point(*sk.edge_points(e)[1, :2]) for e in range(sk.n_edges) if len(sk.edge_points(e)) > 2]
-    for point in points:
+    for point in probe_points(sk):
         for side in sk.sides(point):
             edges = sk.walk(point, side).edges
             want = values[edges[edges != side.edge]].min(initial=np.inf)

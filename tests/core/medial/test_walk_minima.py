@@ -8,13 +8,12 @@ once, against the same call without them and against the minimum over the walk's
 from __future__ import annotations
 
 import numpy as np
-from hypothesis import assume, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from medialedit.core.errors import FigureError
-from medialedit.core.medial import Side, SkeletonPoint, build_skeleton
+from medialedit.core.medial import Side, SkeletonPoint
 from medialedit.core.medial.walk import fragment_minimum, node_minima, walk_fragment
-from medialedit.core.raster import trace_boundary
+from tests.core._skeletons import probe_points, random_skeleton
 from tests.core.medial._graphs import Graph, graphs
 
 
@@ -59,16 +58,10 @@ def test_node_minima_without_a_forest_is_none_and_the_walks_answer():
 @given(st.integers(0, 2**32 - 1), st.integers(8, 26), st.integers(8, 26))
 def test_kept_minima_answer_every_side_of_a_skeleton_as_the_walk(seed, h, w):
     rng = np.random.default_rng(seed)
-    mask = rng.random((h, w)) < 0.7  # holes, and so loops
-    try:
-        sk = build_skeleton(trace_boundary(mask).figure)
-    except FigureError:
-        assume(False)
+    sk = random_skeleton(rng, h, w, 0.7)  # holes, and so loops
     values = rng.random(sk.n_edges)
     minima = node_minima(sk, values)
-    points = [sk.node_point(k) for k in range(sk.n_nodes)]
-    points += [sk.nearest_point(*sk.edge_points(e)[1, :2]) for e in range(sk.n_edges) if len(sk.edge_points(e)) > 2]
-    for point in points:
+    for point in probe_points(sk):
         for side in sk.sides(point):
             edges = sk.walk(point, side).edges
             want = values[edges[edges != side.edge]].min(initial=np.inf)

@@ -5,12 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import given
 from hypothesis import strategies as st
 
-from medialedit.core.errors import FigureError
 from medialedit.core.medial import build_skeleton
 from medialedit.core.raster import trace_boundary
+from tests.core._skeletons import random_skeleton
 from tests.core.native._images import image_mask
 
 
@@ -67,9 +67,4 @@ def test_walks_on_real_images_are_the_depth_first_walks(name):
 @given(st.integers(0, 2**32 - 1), st.integers(4, 30), st.integers(4, 30), st.floats(0.3, 0.8))
 def test_walks_on_random_masks_are_the_depth_first_walks(seed, h, w, density):
     """Random masks have holes (loops: walks that come back) and several components."""
-    mask = np.random.default_rng(seed).random((h, w)) < density
-    try:
-        sk = build_skeleton(trace_boundary(mask).figure)
-    except FigureError:
-        assume(False)
-    _check_all_walks(sk)
+    _check_all_walks(random_skeleton(np.random.default_rng(seed), h, w, density))
